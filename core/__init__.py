@@ -1,0 +1,1 @@
+"""DrapeCap core: pure numpy / scipy / OpenCV. Never imports bpy."""
