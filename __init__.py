@@ -9,6 +9,7 @@ import importlib
 _MODULES = (
     "addon.preferences",
     "addon.properties",
+    "operators.scene_cameras",
     "operators.import_cameras",
     "operators.import_footage",
     "addon.panels",

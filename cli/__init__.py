@@ -11,6 +11,7 @@ import sys
 from typing import Sequence
 
 COMMANDS: dict[str, str] = {
+    "demo": "Run the main job on the bundled sample take",
     "import": "Import a calibration (and footage) into a new .blend",
     "synth": "Generate a synthetic ground-truth take",
     "track": "Track a take and bake the armature's motion",

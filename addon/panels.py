@@ -1,0 +1,66 @@
+"""3D Viewport sidebar tab "DrapeCap": Cameras and Footage panels."""
+
+from __future__ import annotations
+
+import bpy
+
+from ..operators.import_footage import PROP_FOOTAGE, PROP_OFFSET, scene_cameras
+from ..operators.scene_cameras import PROP_NAME, PROP_SIZE
+
+
+class _DrapeCapPanel:
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "DrapeCap"
+
+
+class DRAPECAP_UL_footage(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        row = layout.row(align=True)
+        row.label(text=item.camera, icon="CAMERA_DATA")
+        row.prop(item, "path", text="")
+        row.prop(item, "offset", text="")
+
+
+class DRAPECAP_PT_cameras(_DrapeCapPanel, bpy.types.Panel):
+    bl_label = "Cameras"
+    bl_idname = "DRAPECAP_PT_cameras"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator("drapecap.import_cameras", icon="IMPORT")
+        cams = scene_cameras(context.scene)
+        if not cams:
+            layout.label(text="No calibrated cameras yet")
+            return
+        col = layout.column(align=True)
+        for obj in cams:
+            w, h = (int(v) for v in obj[PROP_SIZE])
+            row = col.row(align=True)
+            active = context.scene.camera == obj
+            op = row.operator("drapecap.look_through", text=str(obj.get(PROP_NAME, obj.name)),
+                              icon="VIEW_CAMERA" if active else "CAMERA_DATA", depress=active)
+            op.camera = obj.name
+            row.label(text=f"{w}x{h}")
+
+
+class DRAPECAP_PT_footage(_DrapeCapPanel, bpy.types.Panel):
+    bl_label = "Footage"
+    bl_idname = "DRAPECAP_PT_footage"
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.drapecap
+        layout.prop(settings, "footage_dir")
+        layout.template_list("DRAPECAP_UL_footage", "", settings, "footage", settings, "footage_index", rows=4)
+        layout.operator("drapecap.import_footage", icon="FILE_MOVIE")
+        loaded = [o for o in scene_cameras(context.scene) if PROP_FOOTAGE in o]
+        if loaded:
+            layout.label(text=f"{len(loaded)} cameras with footage, frames "
+                              f"{context.scene.frame_start}-{context.scene.frame_end}")
+            for obj in loaded:
+                if obj.get(PROP_OFFSET):
+                    layout.label(text=f"{obj.name}: offset {obj[PROP_OFFSET]}")
+
+
+CLASSES = (DRAPECAP_UL_footage, DRAPECAP_PT_cameras, DRAPECAP_PT_footage)

@@ -1,0 +1,36 @@
+"""Scene-level DrapeCap settings (``scene.drapecap``)."""
+
+from __future__ import annotations
+
+import bpy
+
+
+class DRAPECAP_PG_footage_item(bpy.types.PropertyGroup):
+    """One camera's footage: which camera object, which file or image folder, and its frame offset."""
+
+    camera: bpy.props.StringProperty(name="Camera", description="Camera object name")
+    path: bpy.props.StringProperty(name="Footage", description="Video file or image-sequence folder", subtype="FILE_PATH")
+    offset: bpy.props.IntProperty(
+        name="Offset", description="Footage frame shown at scene frame 1 (0 = the first frame), for unsynchronised starts",
+        default=0,
+    )
+
+
+class DRAPECAP_PG_scene(bpy.types.PropertyGroup):
+    calibration_path: bpy.props.StringProperty(name="Calibration", subtype="FILE_PATH")
+    footage_dir: bpy.props.StringProperty(
+        name="Footage Folder", description="Folder with one video or image folder per camera", subtype="DIR_PATH",
+    )
+    footage: bpy.props.CollectionProperty(type=DRAPECAP_PG_footage_item)
+    footage_index: bpy.props.IntProperty()
+
+
+CLASSES = (DRAPECAP_PG_footage_item, DRAPECAP_PG_scene)
+
+
+def register_extra() -> None:
+    bpy.types.Scene.drapecap = bpy.props.PointerProperty(type=DRAPECAP_PG_scene)
+
+
+def unregister_extra() -> None:
+    del bpy.types.Scene.drapecap

@@ -1,0 +1,63 @@
+"""Running DrapeCap's operators from the command line with Blender as a Python module."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+_registered = False
+
+
+def ensure_registered() -> None:
+    """Register the extension's classes in this Blender session once (no-op when already enabled)."""
+    global _registered
+    import bpy
+
+    if _registered or hasattr(bpy.types.Scene, "drapecap"):
+        _registered = True
+        return
+    from .. import register
+
+    register()
+    _registered = True
+
+
+def new_scene() -> None:
+    """Start from an empty file (factory settings, no default cube, camera or light)."""
+    import bpy
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    ensure_registered()
+
+
+def run_operator(op, **kwargs) -> set[str]:
+    """Call ``op``; on an error report or cancel, print why and raise SystemExit(1).
+
+    Blender prints the operator's info and warning reports itself in background mode.
+    """
+    try:
+        result = op(**kwargs)
+    except RuntimeError as exc:  # bpy.ops raises for an operator that reported an error
+        print(f"drapecap: {exc}".rstrip(), file=sys.stderr, flush=True)
+        raise SystemExit(1) from None
+    if "FINISHED" not in result:
+        print(f"drapecap: {op.idname_py()} was cancelled", file=sys.stderr, flush=True)
+        raise SystemExit(1)
+    return result
+
+
+def save_blend(path: str | Path) -> Path:
+    """Save the current file to ``path`` atomically (write beside, then rename)."""
+    import bpy
+
+    path = Path(path).resolve()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".partial.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp), check_existing=False, compress=False, copy=True)
+    tmp.replace(path)
+    return path
+
+
+def log(message: str) -> None:
+    print(message, flush=True)
+    sys.stdout.flush()

@@ -1,0 +1,122 @@
+"""core/camera.py: projection, distortion, undistortion and Plücker lines."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from drapecap.core.camera import Camera, CameraModelError, look_at
+
+
+def make_camera(dist=(), fisheye=False, size=(640, 480)) -> Camera:
+    R, t = look_at([2.0, -3.0, 1.5], [0.0, 0.0, 1.0])
+    K = [[650.0, 0.0, 318.3], [0.0, 655.0, 241.9], [0.0, 0.0, 1.0]]
+    return Camera("cam", K, np.array(dist, float), R, t, size, fisheye=fisheye)
+
+
+def points_in_view(cam: Camera, n: int = 200, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    w, h = cam.size
+    uv = rng.uniform([0, 0], [w - 1, h - 1], (n, 2))
+    c, d = cam.pixel_rays(uv, undistort=False)
+    return c + d * rng.uniform(1.0, 8.0, (n, 1))
+
+
+class TestProject:
+    def test_pinned_numbers(self):
+        cam = Camera("c", [[100, 0, 50], [0, 200, 40], [0, 0, 1]], [], np.eye(3), [0, 0, 0], (100, 80))
+        np.testing.assert_allclose(cam.project([[1.0, 2.0, 10.0]]), [[60.0, 80.0]], atol=1e-12)
+
+    def test_pinned_radial_distortion(self):
+        cam = Camera("c", [[100, 0, 50], [0, 100, 40], [0, 0, 1]], [0.1, 0, 0, 0], np.eye(3), [0, 0, 0], (100, 80))
+        # normalised (0.5, 0) -> r^2 = 0.25 -> factor 1.025 -> u = 50 + 100 * 0.5125
+        np.testing.assert_allclose(cam.project([[0.5, 0.0, 1.0]]), [[101.25, 40.0]], atol=1e-12)
+
+    @pytest.mark.parametrize("dist", [(-0.05, 0.15, -1e-4, 6e-4), (-0.33, 0.09, -0.0013, 0.0031, -0.0037),
+                                      (0.19, -0.25, 0.0028, -0.0052, 0.115, 0.01, -0.02, 0.03)])
+    def test_matches_opencv_pinhole(self, dist):
+        cam = make_camera(dist)
+        X = points_in_view(cam)
+        rvec, _ = cv2.Rodrigues(cam.R)
+        ref, _ = cv2.projectPoints(X, rvec, cam.t, cam.K, np.array(dist))
+        np.testing.assert_allclose(cam.project(X), ref.reshape(-1, 2), atol=1e-8)
+
+    def test_matches_opencv_fisheye(self):
+        dist = (0.05, -0.01, 0.002, -0.0005)
+        cam = make_camera(dist, fisheye=True)
+        X = points_in_view(cam)
+        rvec, _ = cv2.Rodrigues(cam.R)
+        ref, _ = cv2.fisheye.projectPoints(X.reshape(-1, 1, 3), rvec, cam.t, cam.K, np.array(dist))
+        np.testing.assert_allclose(cam.project(X), ref.reshape(-1, 2), atol=1e-8)
+
+    def test_distort_off_ignores_coefficients(self):
+        a, b = make_camera((-0.3, 0.1, 0, 0)), make_camera(())
+        X = points_in_view(b)
+        np.testing.assert_allclose(a.project(X, distort=False), b.project(X), atol=1e-12)
+
+
+class TestUndistort:
+    @pytest.mark.parametrize("dist,fisheye", [((-0.05, 0.15, -1e-4, 6e-4), False),
+                                              ((-0.338, 0.0967, -0.00135, 0.00316, -0.00375), False),
+                                              ((-0.418, 0.507, 0, 0, -0.578), False),
+                                              ((0.05, -0.01, 0.002, -0.0005), True)])
+    def test_round_trip_over_image(self, dist, fisheye):
+        cam = make_camera(dist, fisheye=fisheye)
+        w, h = cam.size
+        u, v = np.meshgrid(np.linspace(0, w - 1, 33), np.linspace(0, h - 1, 25))
+        ideal = np.stack([u.ravel(), v.ravel()], axis=1)
+        back = cam.undistort_pixels(cam.distort_pixels(ideal))
+        assert np.abs(back - ideal).max() < 0.01
+
+    def test_identity_without_distortion(self):
+        cam = make_camera(())
+        uv = np.array([[10.0, 20.0], [600.0, 400.0]])
+        np.testing.assert_array_equal(cam.undistort_pixels(uv), uv)
+
+
+class TestPixelPlucker:
+    @pytest.mark.parametrize("dist", [(), (-0.2, 0.05, 0.001, -0.002, 0.01)])
+    def test_lines_pass_through_centre_and_point(self, dist):
+        cam = make_camera(dist)
+        X = points_in_view(cam)
+        uv = cam.project(X)
+        n, m = cam.pixel_plucker(uv)
+        np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-12)
+        assert np.abs(np.cross(np.broadcast_to(cam.center, n.shape), n) - m).max() < 1e-9
+        scale = np.linalg.norm(X, axis=1, keepdims=True)
+        assert (np.abs(np.cross(X, n) - m) / scale).max() < 1e-9
+        assert np.all(np.einsum("ij,ij->i", X - cam.center, n) > 0)  # pointing into the scene
+
+    def test_moment_pinned(self):
+        cam = Camera("c", [[100, 0, 50], [0, 100, 50], [0, 0, 1]], [], np.eye(3), [-1.0, 0.0, 0.0], (101, 101))
+        n, m = cam.pixel_plucker([[50.0, 50.0]])  # centre (1, 0, 0) looking along +z
+        np.testing.assert_allclose(n, [[0, 0, 1]], atol=1e-15)
+        np.testing.assert_allclose(m, [[0, -1, 0]], atol=1e-15)
+
+
+class TestLookAt:
+    def test_convention(self):
+        R, t = look_at([0.0, -5.0, 1.0], [0.0, 0.0, 1.0])
+        cam = Camera("c", [[100, 0, 50], [0, 100, 50], [0, 0, 1]], [], R, t, (101, 101))
+        np.testing.assert_allclose(cam.center, [0, -5, 1], atol=1e-12)
+        np.testing.assert_allclose(cam.optical_axis, [0, 1, 0], atol=1e-12)
+        # world +Z (up) appears upwards in the image (smaller v); world +X to the right
+        above, right = cam.project([[0, 0, 2.0], [1.0, 0, 1.0]])
+        assert above[1] < 50 and right[0] > 50
+
+
+class TestValidation:
+    @pytest.mark.parametrize("kwargs,field", [
+        ({"K": np.eye(2)}, "K"), ({"R": np.diag([1, 1, -1.0])}, "R"), ({"t": [0, 0]}, "t"),
+        ({"dist": [0.1, 0.2, 0.3]}, "dist"), ({"size": (0, 10)}, "size"), ({"K": [[np.nan] * 3] * 3}, "K"),
+    ])
+    def test_bad_fields_are_named(self, kwargs, field):
+        base = dict(name="camX", K=np.eye(3), dist=[], R=np.eye(3), t=[0, 0, 0], size=(10, 10))
+        base.update(kwargs)
+        with pytest.raises(CameraModelError, match=rf"camera 'camX': {field}"):
+            Camera(**base)
+
+    def test_six_coefficients_padded_to_eight(self):
+        cam = Camera("c", np.eye(3), [0.1, 0, 0, 0, 0.2, 0.3], np.eye(3), [0, 0, 0], (10, 10))
+        assert cam.dist.shape == (8,) and cam.dist[5] == 0.3 and cam.dist[7] == 0.0
