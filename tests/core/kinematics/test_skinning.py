@@ -1,0 +1,146 @@
+"""Linear blend skinning, its analytic pose Jacobian, and vertex subsampling."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse
+
+from drapecap.core.kinematics.chain import KinematicsError
+from drapecap.core.kinematics.skinning import Skin, farthest_point_subset
+from drapecap.core.kinematics.synthetic import lower_body, segment_points
+
+
+@pytest.fixture(scope="module")
+def body():
+    chain, segments = lower_body()
+    V, W = segment_points(chain, segments, per_segment=40, seed=1, blend_length=0.08)
+    return chain, Skin(chain, V, W, name="legs")
+
+
+def random_pose(chain, rng) -> np.ndarray:
+    return np.concatenate([rng.normal(scale=0.4, size=6), rng.normal(scale=0.5, size=chain.n_dofs)])
+
+
+class TestSkin:
+    def test_single_index_moves_rigidly(self, body):
+        chain, _ = body
+        V = np.array([[0.1, 0.05, 0.3], [0.0, 0.0, 1.0]])
+        skin = Skin(chain, V, np.array([chain.joint_index("shin.L"), 0]))
+        x = chain.rest_pose()
+        x[chain.layout.index("shin.L:0")] = np.pi / 2
+        X = skin.pose_points(chain.forward(x))
+        # knee at (0.1, 0, 0.5): offset (0, 0.05, -0.2) turned +90 deg about x -> (0, 0.2, 0.05)
+        np.testing.assert_allclose(X, [[0.1, 0.2, 0.55], [0.0, 0.0, 1.0]], atol=1e-15)
+
+    def test_blend_is_weighted_average(self, body):
+        chain, _ = body
+        V = np.array([[0.1, 0.0, 0.5]])
+        W = np.zeros((1, chain.n_joints))
+        W[0, chain.joint_index("thigh.L")] = 3.0  # rows are normalised: 0.75 / 0.25
+        W[0, 0] = 1.0
+        skin = Skin(chain, V, W)
+        x = chain.rest_pose()
+        x[chain.layout.index("thigh.L:0")] = 0.5
+        fk = chain.forward(x)
+        G_t, G_p = fk.joint_transforms[chain.joint_index("thigh.L")], fk.joint_transforms[0]
+        expected = 0.75 * (G_t[:3, :3] @ V[0] + G_t[:3, 3]) + 0.25 * (G_p[:3, :3] @ V[0] + G_p[:3, 3])
+        np.testing.assert_allclose(skin.pose_points(fk)[0], expected, atol=1e-15)
+
+    def test_sparse_weights_equal_dense(self, body):
+        chain, skin = body
+        W = np.zeros((skin.n_vertices, chain.n_joints))
+        np.put_along_axis(W, skin.influence_joints, skin.influence_weights, axis=1)
+        sp = Skin(chain, skin.rest_vertices, scipy.sparse.csr_matrix(W))
+        fk = chain.forward(random_pose(chain, np.random.default_rng(0)))
+        np.testing.assert_allclose(sp.pose_points(fk), skin.pose_points(fk), atol=1e-15)
+
+    def test_errors_name_the_skin(self, body):
+        chain, _ = body
+        V = np.zeros((2, 3))
+        with pytest.raises(KinematicsError, match="skirt: weights must be"):
+            Skin(chain, V, np.ones((2, 3)), name="skirt")
+        with pytest.raises(KinematicsError, match="skirt: joint index out of range"):
+            Skin(chain, V, np.array([0, 99]), name="skirt")
+        with pytest.raises(KinematicsError, match=r"skirt: vertices \[1\] have no weight"):
+            W = np.zeros((2, chain.n_joints))
+            W[0, 0] = 1
+            Skin(chain, V, W, name="skirt")
+        with pytest.raises(KinematicsError, match="skirt: weights must be finite and non-negative"):
+            Skin(chain, V, -np.ones((2, chain.n_joints)), name="skirt")
+        with pytest.raises(KinematicsError, match="skirt: rest vertices"):
+            Skin(chain, np.zeros((2, 2)), np.array([0, 0]), name="skirt")
+        with pytest.raises(KinematicsError, match="skirt: vertex indices"):
+            Skin(chain, V, np.array([0, 0]), name="skirt").pose_points(chain.forward(chain.rest_pose()), [2])
+
+
+class TestSubset:
+    def test_subset_poses_the_same(self, body):
+        chain, skin = body
+        idx = np.array([5, 0, 77])
+        fk = chain.forward(random_pose(chain, np.random.default_rng(1)))
+        np.testing.assert_array_equal(skin.subset(idx).pose_points(fk), skin.pose_points(fk, idx))
+
+
+class TestJacobian:
+    def test_matches_central_differences(self, body):
+        chain, skin = body
+        rng = np.random.default_rng(5)
+        eps = 1e-6
+        for _ in range(3):
+            x = random_pose(chain, rng)
+            X, J = skin.jacobian(chain.forward(x))
+            np.testing.assert_allclose(X, skin.pose_points(chain.forward(x)), atol=1e-15)
+            num = np.zeros_like(J)
+            for k in range(chain.layout.size):
+                d = np.zeros(chain.layout.size)
+                d[k] = eps
+                Xp = skin.pose_points(chain.forward(chain.retract(x, d)))
+                Xm = skin.pose_points(chain.forward(chain.retract(x, -d)))
+                num[:, :, k] = (Xp - Xm) / (2 * eps)
+            np.testing.assert_allclose(J, num, atol=1e-6, rtol=0)
+            assert np.max(np.abs(J - num)) < 1e-8  # report-level: central differences agree far below 1e-6
+
+    def test_root_columns(self, body):
+        chain, skin = body
+        fk = chain.forward(random_pose(chain, np.random.default_rng(2)))
+        X, J = skin.jacobian(fk, [3])
+        np.testing.assert_array_equal(J[0, :, 3:6], np.eye(3))
+        np.testing.assert_allclose(J[0, :, 2], np.cross([0, 0, 1.0], X[0] - fk.pivot), atol=1e-15)
+
+    def test_unaffected_dofs_are_zero(self, body):
+        chain, _ = body
+        skin = Skin(chain, np.array([[0.1, 0.0, 0.7]]), np.array([chain.joint_index("thigh.L")]))
+        _, J = skin.jacobian(chain.forward(random_pose(chain, np.random.default_rng(3))))
+        moved = [chain.layout.index(f"thigh.L:{k}") for k in range(3)]
+        others = [k for k in range(6, chain.layout.size) if k not in moved]
+        np.testing.assert_array_equal(J[0][:, others], 0.0)
+        assert np.all(np.linalg.norm(J[0][:, moved], axis=0) > 0)
+
+
+class TestFarthestPointSubset:
+    def test_pinned_on_a_line(self):
+        pts = np.c_[np.arange(11.0), np.zeros(11), np.zeros(11)]
+        np.testing.assert_array_equal(farthest_point_subset(pts, 4), [0, 10, 5, 2])
+
+    def test_covers_nonuniform_cloud_better_than_random(self):
+        rng = np.random.default_rng(0)
+        dense = rng.uniform(0, 0.1, size=(2000, 3))  # 2000 points in a small cube
+        sparse = rng.uniform(0, 1.0, size=(200, 3))
+        pts = np.concatenate([dense, sparse])
+        idx = farthest_point_subset(pts, 100)
+        assert len(set(idx.tolist())) == 100
+
+        def covering_radius(sel):
+            d = np.linalg.norm(pts[:, None] - pts[sel][None], axis=2).min(axis=1)
+            return d.max()
+
+        rnd = rng.choice(len(pts), 100, replace=False)
+        assert covering_radius(idx) < 0.5 * covering_radius(rnd)
+        assert np.mean(idx < 2000) < 0.3  # not dominated by the dense cluster
+
+    def test_count_clipped_and_start_checked(self):
+        pts = np.zeros((3, 3))
+        assert len(farthest_point_subset(pts, 10)) == 3
+        with pytest.raises(KinematicsError, match="start 5"):
+            farthest_point_subset(pts, 2, start=5)
