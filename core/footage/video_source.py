@@ -60,17 +60,27 @@ class VideoSource(FootageSource):
         self._capture: cv2.VideoCapture | None = _open_capture(path)
         self._position: int | None = 0
         self.seeks = 0
+        try:
+            self._probe(path, offset, fps, cache_size, max_forward_grab)
+        except BaseException:
+            self._release()
+            raise
+
+    def _probe(self, path: Path, offset: int, fps: float | None, cache_size: int,
+               max_forward_grab: int) -> None:
+        """Read count, fps and frame 0 (cached) from the freshly opened capture."""
+        assert self._capture is not None
         self.max_forward_grab = check_int(max_forward_grab, "max_forward_grab", path)
+        if self.max_forward_grab < 0:
+            raise FootageError(f"{path}: max_forward_grab must be >= 0, got {max_forward_grab}")
         container_fps = self._capture.get(cv2.CAP_PROP_FPS)
         if fps is None and container_fps > 0:
             fps = float(container_fps)
         count = int(round(self._capture.get(cv2.CAP_PROP_FRAME_COUNT)))
         if count <= 0:
             count = count_frames(path)
-        self.path = path
         ok, bgr = self._capture.read()
         if not ok or bgr is None:
-            self._release()
             raise FootageError(f"{path}: the video opens but its first frame cannot be decoded")
         self._position = 1
         first = to_rgb8(bgr, path, 0)

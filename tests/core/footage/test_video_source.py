@@ -166,3 +166,13 @@ class TestVideoSourceRealPose2SimDemo:
             a, b = forward.read(index), jumped.read(index)
             assert np.array_equal(a, b), f"frame {index} differs after seeking"
         assert forward.seeks == 1 and jumped.seeks == 2  # 12 < 57: the forward reader seeks back once
+
+
+class TestVideoSourceArguments:
+    def test_negative_forward_grab(self, make_video) -> None:
+        with pytest.raises(FootageError, match=r"clip\.avi: max_forward_grab must be >= 0, got -1"):
+            VideoSource(make_video("clip.avi", 3), max_forward_grab=-1)
+
+    def test_bad_cache_size_names_file(self, make_video) -> None:
+        with pytest.raises(FootageError, match=r"clip\.avi: cache size must be a non-negative int"):
+            VideoSource(make_video("clip.avi", 3), cache_size=-2)
