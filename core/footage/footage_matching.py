@@ -46,6 +46,11 @@ class FootageMatch:
         return dict(self.mapping)
 
 
+def _identity(path: Path) -> Path:
+    """The absolute, symlink-resolved path used to tell whether two spellings are the same footage."""
+    return path.expanduser().resolve()
+
+
 def _names(paths: Iterable[Path]) -> str:
     return ", ".join(p.name for p in paths)
 
@@ -62,7 +67,8 @@ def _run_stage(label: str, key: Key, cameras: list[str], footage: list[Path], ma
         k = key(camera)
         if k is None:
             continue
-        found = [p for p in footage if footage_keys[p] == k and p not in match.mapping.values()]
+        taken = {_identity(p) for p in match.mapping.values()}
+        found = [p for p in footage if footage_keys[p] == k and _identity(p) not in taken]
         if found:
             candidates[camera] = found
     claims: dict[Path, list[str]] = {}
@@ -101,7 +107,7 @@ def match_footage(camera_names: Iterable[str], footage_paths: Iterable[str | Pat
     values = footage_paths.values() if isinstance(footage_paths, Mapping) else footage_paths
     footage: list[Path] = []
     for p in map(Path, values):
-        if p not in footage:
+        if _identity(p) not in {_identity(q) for q in footage}:
             footage.append(p)
     match = FootageMatch({}, [], [])
     for camera, path in (explicit or {}).items():
@@ -109,12 +115,13 @@ def match_footage(camera_names: Iterable[str], footage_paths: Iterable[str | Pat
             raise FootageError(f"explicit footage mapping names camera {camera!r}, which is not in the "
                                f"calibration ({', '.join(cameras)})")
         path = Path(path)
-        taken = [c for c, p in match.mapping.items() if p == path]
+        taken = [c for c, p in match.mapping.items() if _identity(p) == _identity(path)]
         if taken:
             raise FootageError(f"explicit footage mapping gives {path} to both {taken[0]} and {camera}")
         match.mapping[camera] = path
         match.methods[camera] = "explicit"
-    remaining = [p for p in footage if p not in match.mapping.values()]
+    explicit_paths = {_identity(p) for p in match.mapping.values()}
+    remaining = [p for p in footage if _identity(p) not in explicit_paths]
     blocked: set[str] = set()
     for label, key in STAGES:
         _run_stage(label, key, cameras, remaining, match, blocked)
@@ -125,6 +132,6 @@ def match_footage(camera_names: Iterable[str], footage_paths: Iterable[str | Pat
         numbered = "" if number is None else f" or numbered {number}"
         match.reasons.setdefault(camera, f"no footage named like {camera!r} (normalised "
                                          f"{normalise_name(camera)!r}){numbered}")
-    used = set(match.mapping.values())
-    match.unmatched_footage = [p for p in footage if p not in used]
+    used = {_identity(p) for p in match.mapping.values()}
+    match.unmatched_footage = [p for p in footage if _identity(p) not in used]
     return match

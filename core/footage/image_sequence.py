@@ -140,6 +140,11 @@ class ImageSequenceSource(FootageSource):
             warnings.warn(f"{folder}: {len(self.missing_numbers)} missing frame(s) in "
                           f"{self.sequence.pattern}: {shown}{more}", FootageWarning, stacklevel=2)
 
+    @property
+    def files(self) -> list[Path]:
+        """The existing image files in frame order (the first is what e.g. Blender loads as the clip)."""
+        return list(self.sequence.files.values())
+
     def _decode(self, index: int) -> np.ndarray:
         number = self.first_number + index
         path = self.sequence.files.get(number)

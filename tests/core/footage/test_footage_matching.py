@@ -98,6 +98,13 @@ class TestMatchFootageExplicit:
         assert match.methods == {"cam01": "explicit", "cam02": "exact", "cam03": "explicit"}
         assert match.unmatched_footage == _paths("cam01.mp4")
 
+    def test_explicit_path_spelled_differently_is_not_reused(self, tmp_path: Path) -> None:
+        (tmp_path / "v").mkdir()
+        footage = [tmp_path / "v" / "cam01.mp4", tmp_path / "v" / "cam02.mp4"]
+        match = match_footage(["cam01", "cam02"], footage, explicit={"cam02": tmp_path / "v" / ".." / "v" / "cam01.mp4"})
+        assert match.mapping == {"cam02": tmp_path / "v" / ".." / "v" / "cam01.mp4"}
+        assert match.unmatched_cameras == ["cam01"] and match.unmatched_footage == [footage[1]]
+
     def test_unknown_camera(self) -> None:
         with pytest.raises(FootageError, match=r"names camera 'cam9', which is not in the calibration \(cam1, cam2\)"):
             match_footage(["cam1", "cam2"], [], explicit={"cam9": "a.mp4"})

@@ -87,6 +87,7 @@ class TestImageSequenceSource:
         with pytest.warns(FootageWarning, match=r"1 missing frame\(s\) in ####\.png: 0003\.png"):
             source = ImageSequenceSource(folder)
         assert source.frame_count == 5 and source.missing_numbers == [3]
+        assert [p.name for p in source.files] == ["0001.png", "0002.png", "0004.png", "0005.png"]
         with pytest.raises(FootageError, match=r"seq/0003\.png: frame 2 is missing"):
             source.read(2)
         assert source.read(3).shape == (64, 160, 3)
