@@ -13,7 +13,13 @@ from .footage_errors import FootageError, FootageWarning
 from .open_source import open_source
 from .footage_source import FootageSource
 
-FPS_TOLERANCE = 1e-3  # relative
+FPS_TOLERANCE = 1e-4  # relative: 29.97 vs 30 differ, 29.97003 vs 29.97 agree
+
+
+def rates_agree(rates: Iterable[float]) -> bool:
+    """Whether frame rates (fps) agree within FPS_TOLERANCE relative to the largest."""
+    rates = list(rates)
+    return not rates or max(rates) - min(rates) <= FPS_TOLERANCE * max(rates)
 
 
 class Footage:
@@ -65,11 +71,9 @@ class Footage:
 
     def _check(self) -> None:
         rates = {name: s.fps for name, s in self.sources.items() if s.fps is not None}
-        if rates:
-            low, high = min(rates.values()), max(rates.values())
-            if high - low > FPS_TOLERANCE * high:
-                listing = ", ".join(f"{n} {f:g}" for n, f in rates.items())
-                self._warn(f"footage frame rates differ: {listing} fps")
+        if not rates_agree(rates.values()):
+            listing = ", ".join(f"{n} {f:g}" for n, f in rates.items())
+            self._warn(f"footage frame rates differ: {listing} fps")
         for name, source in self.sources.items():
             camera = self.cameras.get(name)
             if camera is None or tuple(camera.size) == source.size:
@@ -112,7 +116,7 @@ class Footage:
     def fps(self) -> float | None:
         """The common frame rate, or None when unknown for all or inconsistent."""
         rates = [s.fps for s in self.sources.values() if s.fps is not None]
-        if not rates or max(rates) - min(rates) > FPS_TOLERANCE * max(rates):
+        if not rates or not rates_agree(rates):
             return None
         return rates[0]
 

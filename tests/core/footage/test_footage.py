@@ -13,10 +13,18 @@ import pytest
 from drapecap.core.camera import Camera
 from drapecap.core.footage import (Footage, FootageError, FootageWarning, VideoSource, match_footage,
                                    scan_footage_dir)
+from drapecap.core.footage.footage import rates_agree
 
 
 def _camera(name: str, size: tuple[int, int]) -> Camera:
     return Camera(name, np.diag([100.0, 100.0, 1.0]), np.zeros(0), np.eye(3), np.zeros(3), size)
+
+
+class TestRatesAgree:
+    def test_tolerance_is_relative(self) -> None:
+        assert rates_agree([]) and rates_agree([60.0]) and rates_agree([59.999, 60.0])
+        assert rates_agree([30000 / 1001, 29.97]) and not rates_agree([59.94, 60.0])
+        assert not rates_agree([29.97, 30.0]) and not rates_agree([25, 30])
 
 
 class TestFootageRead:
