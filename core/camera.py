@@ -136,27 +136,34 @@ class Camera:
         """(N, 2) distorted normalised coordinates -> (N, 2) ideal ones.
 
         Newton iterations on the forward model (numerical Jacobian), started from OpenCV's
-        fixed-point estimate; converges to ~1e-12 inside the calibrated field of view.
+        fixed-point estimate; converges to ~1e-12 inside the calibrated field of view. Points the
+        model cannot reach (beyond the fold of a strong barrel model, where the forward model stops
+        being monotonic) have no undistorted position and come back as NaN.
         """
         xd = np.asarray(xd, dtype=np.float64).reshape(-1, 2)
         if not self.has_distortion:
             return xd.copy()
         x = self._opencv_undistort_normalized(xd)
-        eps = 1e-7
+        det = np.ones(len(x))
         for _ in range(iterations):
             f = self.distort_normalized(x) - xd
+            J = self._distortion_jacobian(x)
+            det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
             if np.max(np.abs(f)) < 1e-14:
                 break
-            fx = (self.distort_normalized(x + [eps, 0]) - self.distort_normalized(x - [eps, 0])) / (2 * eps)
-            fy = (self.distort_normalized(x + [0, eps]) - self.distort_normalized(x - [0, eps])) / (2 * eps)
-            a, c = fx[:, 0], fx[:, 1]
-            b, d = fy[:, 0], fy[:, 1]
-            det = a * d - b * c
-            det = np.where(np.abs(det) < 1e-12, 1e-12, det)
-            dx = (d * f[:, 0] - b * f[:, 1]) / det
-            dy = (-c * f[:, 0] + a * f[:, 1]) / det
+            safe = np.where(np.abs(det) < 1e-12, 1e-12, det)
+            dx = (J[:, 1, 1] * f[:, 0] - J[:, 0, 1] * f[:, 1]) / safe
+            dy = (-J[:, 1, 0] * f[:, 0] + J[:, 0, 0] * f[:, 1]) / safe
             x = x - np.stack([dx, dy], axis=1)
+        residual = np.linalg.norm(self.distort_normalized(x) - xd, axis=1)
+        x[(residual > 1e-9) | (det <= 0) | ~np.isfinite(residual)] = np.nan
         return x
+
+    def _distortion_jacobian(self, x: np.ndarray, eps: float = 1e-7) -> np.ndarray:
+        """(N, 2, 2) d distorted / d ideal normalised coordinates (central differences)."""
+        jx = (self.distort_normalized(x + [eps, 0]) - self.distort_normalized(x - [eps, 0])) / (2 * eps)
+        jy = (self.distort_normalized(x + [0, eps]) - self.distort_normalized(x - [0, eps])) / (2 * eps)
+        return np.stack([jx, jy], axis=2)
 
     def _opencv_undistort_normalized(self, xd: np.ndarray) -> np.ndarray:
         pts = xd.reshape(-1, 1, 2)
@@ -181,7 +188,7 @@ class Camera:
         return self.distort_normalized(xn) @ self.K[:2, :2].T + self.K[:2, 2]
 
     def undistort_pixels(self, uv: np.ndarray) -> np.ndarray:
-        """(N, 2) distorted pixels -> (N, 2) ideal pixels under the same K."""
+        """(N, 2) distorted pixels -> (N, 2) ideal pixels under the same K (NaN where unreachable)."""
         xn = self.pixel_to_normalized(uv, undistort=True)
         return xn @ self.K[:2, :2].T + self.K[:2, 2]
 

@@ -120,3 +120,56 @@ class TestValidation:
     def test_six_coefficients_padded_to_eight(self):
         cam = Camera("c", np.eye(3), [0.1, 0, 0, 0, 0.2, 0.3], np.eye(3), [0, 0, 0], (10, 10))
         assert cam.dist.shape == (8,) and cam.dist[5] == 0.3 and cam.dist[7] == 0.0
+
+
+FIXTURES = ["pose2sim_Calib_scene.toml", "qualisys_pose2sim_demo.qca.txt", "anipose_7cam_calibration.toml",
+            "freemocap_test_camera_calibration.toml", "caliscope_camera_array.toml", "easymocap_intri.yml",
+            "easymocap_anerf/extri.yml", "opencv_sample_out_camera_data.yml"]
+
+
+class TestRealDistortionModels:
+    """Every real calibration's distortion: undistort(distort(p)) == p over the whole image."""
+
+    @pytest.mark.parametrize("name", FIXTURES)
+    def test_round_trip_over_image(self, shared_data, name):
+        from drapecap.core.calibration import load_calibration
+
+        rig = load_calibration(shared_data / "calibration" / name)
+        worst = 0.0
+        for cam in rig.cameras:
+            w, h = cam.size
+            u, v = np.meshgrid(np.linspace(0, w - 1, 41), np.linspace(0, h - 1, 31))
+            ideal = np.stack([u.ravel(), v.ravel()], axis=1)
+            distorted = cam.distort_pixels(ideal)
+            worst = max(worst, np.abs(cam.undistort_pixels(distorted) - ideal).max())
+        assert worst < 0.01, f"{name}: worst round-trip error {worst:.2e} px"
+
+    @pytest.mark.parametrize("name", FIXTURES)
+    def test_distorted_pixels_map_back_or_are_marked_unreachable(self, shared_data, name):
+        """distort(undistort(p)) == p; pixels beyond a barrel model's fold are NaN, never garbage."""
+        from drapecap.core.calibration import load_calibration
+
+        for cam in load_calibration(shared_data / "calibration" / name).cameras:
+            w, h = cam.size
+            u, v = np.meshgrid(np.linspace(0, w - 1, 41), np.linspace(0, h - 1, 31))
+            pix = np.stack([u.ravel(), v.ravel()], axis=1)
+            ideal = cam.undistort_pixels(pix)
+            ok = np.all(np.isfinite(ideal), axis=1)
+            assert np.abs(cam.distort_pixels(ideal[ok]) - pix[ok]).max() < 0.01
+            # A pixel is unreachable only if it lies beyond the largest radius the model produces.
+            r_d = np.linalg.norm(cam.pixel_to_normalized(pix, undistort=False), axis=1)
+            r = np.linspace(0, 3, 30001)
+            reach = np.linalg.norm(cam.distort_normalized(np.stack([r, 0 * r], axis=1)), axis=1)
+            k1_k2_only = not cam.dist[2:].any()  # a radially symmetric model: its reach is one radius
+            fold = reach[: np.argmax(np.diff(reach) <= 0) or None].max() if k1_k2_only else np.inf
+            assert np.all(ok | (r_d > fold * 0.999)), f"{cam.name}: NaN inside the model's reach"
+
+    @pytest.mark.parametrize("name", FIXTURES)
+    def test_plucker_lines_of_real_cameras(self, shared_data, name):
+        from drapecap.core.calibration import load_calibration
+
+        for cam in load_calibration(shared_data / "calibration" / name).cameras:
+            X = points_in_view(cam, n=50)
+            n, m = cam.pixel_plucker(cam.project(X))
+            assert np.abs(np.cross(np.broadcast_to(cam.center, n.shape), n) - m).max() < 1e-9
+            assert (np.abs(np.cross(X, n) - m).max(axis=1) / np.maximum(1, np.linalg.norm(X, axis=1))).max() < 1e-9
