@@ -2,7 +2,7 @@
 
 Rules, in order:
 
-1. Text starting with ``<`` and holding a ``<camera`` element: ``qualisys``.
+1. Text starting with ``<`` and holding a ``<calibration`` or ``<camera`` element: ``qualisys``.
 2. OpenCV FileStorage (``%YAML`` header, ``!!opencv-matrix``, or JSON ``{``): ``easymocap`` when it
    has ``K_<n>`` (intri) or ``T_<n>`` / ``R_<n>`` / ``Rot_<n>`` (extri) entries, ``opencv`` when it
    has a camera matrix key (``Camera_Matrix``, ``camera_matrix``, ...).
@@ -40,10 +40,10 @@ def detect_format(path: Path | str) -> str:
     text = read_text(path)
     head = text.lstrip()
     if head.startswith("<"):
-        if re.search(r"<camera[\s>/]", text):
+        if re.search(r"<(calibration|camera)[\s>/]", text):
             return "qualisys"
-        raise fail(path, "unknown calibration format: XML without <camera> elements (Qualisys .qca.txt "
-                   "expected)")
+        raise fail(path, "unknown calibration format: XML without <calibration> or <camera> elements "
+                   "(Qualisys .qca.txt expected)")
     if head.startswith(("%YAML", "{")) or "!!opencv-matrix" in text:
         return _filestorage_kind(path)
     if path.suffix.lower() == ".toml" or re.search(r"^\s*\[[^\]]+\]\s*(#.*)?$", text, re.MULTILINE):

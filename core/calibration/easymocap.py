@@ -31,7 +31,7 @@ def partner(path: Path) -> Path:
         return path.with_name(name.replace("intri", "extri", 1))
     if "extri" in name:
         return path.with_name(name.replace("extri", "intri", 1))
-    raise fail(path, "an EasyMocap file name contains 'intri' or 'extri'")
+    raise fail(path, "not an EasyMocap file name (expected 'intri' or 'extri' in it, e.g. intri.yml)")
 
 
 def read_easymocap(path: Path) -> Parsed:

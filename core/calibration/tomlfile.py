@@ -18,7 +18,8 @@ def read_toml(path: Path) -> dict[str, Any]:
     except tomllib.TOMLDecodeError as exc:
         msg = str(exc)
         m = re.search(r"line (\d+)", msg)
-        table = _enclosing_table(text, int(m.group(1))) if m else None
+        line = int(m.group(1)) if m else len(text.splitlines())  # "at end of document"
+        table = _enclosing_table(text, line)
         inside = f" in table [{table}]" if table else ""
         raise fail(path, f"invalid TOML{inside}: {msg}") from None
 
