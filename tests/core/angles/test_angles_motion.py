@@ -42,7 +42,8 @@ class TestLocalRotations:
 
 class TestResample:
     def test_halfway_slerp(self):
-        m = bent_knee_motion(2)  # knee 0 -> 60 deg in one frame at 60 fps
+        # knee 0 -> 60 deg in one frame at 60 fps, thigh still (world slerps of both bones)
+        m = Motion.from_local(60.0, np.zeros((2, 3)), {"shin.L": joint_rotation("knee", "L", {"flexion": [0, 60.0]})})
         r = m.resample(120.0)
         assert r.n_frames == 3
         assert knee_angles(r.world["thigh.L"], r.world["shin.L"], "L")["flexion"][1] == pytest.approx(30.0)
