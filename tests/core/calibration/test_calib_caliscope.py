@@ -52,3 +52,12 @@ class TestReadCaliscope:
         np.testing.assert_array_equal(rig.cameras[0].R, np.eye(3))
         np.testing.assert_array_equal(rig.cameras[0].t, np.zeros(3))
         assert any("no extrinsics" in w for w in rig.warnings)
+
+    def test_session_config_cam_tables(self, calib_dir: Path, shared_data: Path) -> None:
+        config = shared_data / "real" / "caliscope_charuco_4cam" / "config.toml"
+        rig = load_calibration(config)
+        assert rig.format == "caliscope" and rig.names == ["cam_0", "cam_1", "cam_2", "cam_3"]
+        ref = load_calibration(calib_dir / "caliscope_camera_array.toml")
+        for a, b in zip(rig.cameras, ref.cameras, strict=True):
+            np.testing.assert_array_equal(a.R, b.R)
+            np.testing.assert_array_equal(a.t, b.t)
