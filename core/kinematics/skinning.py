@@ -92,7 +92,7 @@ class Skin:
         w = self.influence_weights[indices]
         G = fk.joint_transforms[jn]  # (M, K, 4, 4)
         X0 = self.rest_vertices[indices]
-        Xk = np.einsum("mkab,mb->mka", G[..., :3, :3], X0) + G[..., :3, 3]
+        Xk = (G[..., :3, :3] @ X0[:, None, :, None])[..., 0] + G[..., :3, 3]
         return Xk, jn, w
 
     def pose_points(self, fk: ChainPose, indices: ArrayLike | None = None) -> np.ndarray:
@@ -116,7 +116,7 @@ class Skin:
         if self.chain.n_dofs:
             aw = self.chain.affects[jn] * w[..., None]  # (M, K, D)
             S = aw.sum(axis=1)  # (M, D)
-            Y = np.einsum("mkd,mka->mda", aw, Xk)  # (M, D, 3)
+            Y = np.swapaxes(aw, 1, 2) @ Xk  # (M, D, 3)
             cols = np.cross(fk.axis_dirs[None], Y - S[..., None] * fk.axis_points[None])  # (M, D, 3)
             Jac[:, :, 6:] = np.swapaxes(cols, 1, 2)
         return X, Jac
