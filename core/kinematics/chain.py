@@ -46,7 +46,7 @@ class KinematicsError(ValueError):
     """Raised for an invalid kinematic chain, pose vector or skin."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Joint:
     """One joint of the tree.
 

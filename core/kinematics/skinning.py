@@ -67,6 +67,46 @@ class Skin:
     def n_vertices(self) -> int:
         return len(self.rest_vertices)
 
+    @classmethod
+    def from_posed_points(cls, chain: KinematicChain, fk: ChainPose, points: ArrayLike, weights: ArrayLike,
+                          name: str = "posed points") -> "Skin":
+        """Bind points given in the *posed* world (e.g. draped skirt particles, §4) to joints.
+
+        The rest positions are ``inv(sum_j w_j G_j) X``, so posing the returned skin with ``fk``
+        gives the points back and other poses move them rigidly with their joints.
+
+        Args:
+            fk: the pose the points were observed in.
+            points: (N, 3) posed world positions, metres.
+            weights: as for :class:`Skin` ((N,) joint indices or (N, J) weights).
+        """
+        X = np.asarray(points, dtype=np.float64)
+        skin = cls(chain, np.zeros_like(X) if X.ndim == 2 else X, weights, name=name)
+        G = np.einsum("nk,nkab->nab", skin.influence_weights, fk.joint_transforms[skin.influence_joints])
+        skin.rest_vertices = np.linalg.solve(G[:, :3, :3], (X - G[:, :3, 3])[..., None])[..., 0]
+        return skin
+
+    @staticmethod
+    def concatenate(skins: "list[Skin]", name: str = "skin") -> "Skin":
+        """One skin of several on the same chain; vertex indices follow in order (offsets = sizes)."""
+        if not skins:
+            raise KinematicsError(f"{name}: nothing to concatenate")
+        chain = skins[0].chain
+        for s in skins[1:]:
+            if s.chain is not chain:
+                raise KinematicsError(f"{name}: skin '{s.name}' is bound to a different chain")
+        K = max(s.influence_joints.shape[1] for s in skins)
+
+        def pad(a: np.ndarray) -> np.ndarray:
+            return np.pad(a, ((0, 0), (0, K - a.shape[1])))
+
+        out = object.__new__(Skin)
+        out.chain, out.name = chain, name
+        out.rest_vertices = np.concatenate([s.rest_vertices for s in skins])
+        out.influence_joints = np.concatenate([pad(s.influence_joints) for s in skins])
+        out.influence_weights = np.concatenate([pad(s.influence_weights) for s in skins])
+        return out
+
     def subset(self, indices: ArrayLike) -> "Skin":
         """A skin of only the given vertices (same chain and weights)."""
         indices = self._indices(indices)

@@ -82,6 +82,47 @@ class TestSubset:
         np.testing.assert_array_equal(skin.subset(idx).pose_points(fk), skin.pose_points(fk, idx))
 
 
+class TestFromPosedPoints:
+    def test_roundtrip_and_rigid_follow(self, body):
+        chain, _ = body
+        rng = np.random.default_rng(8)
+        fk1 = chain.forward(random_pose(chain, rng))
+        fk2 = chain.forward(random_pose(chain, rng))
+        X = rng.normal(scale=0.3, size=(10, 3)) + [0, 0, 0.5]
+        joints = rng.integers(0, chain.n_joints, 10)
+        skin = Skin.from_posed_points(chain, fk1, X, joints, name="skirt")
+        np.testing.assert_allclose(skin.pose_points(fk1), X, atol=1e-14)
+        G = fk2.joint_transforms[joints] @ np.linalg.inv(fk1.joint_transforms[joints])
+        expected = np.einsum("nab,nb->na", G[:, :3, :3], X) + G[:, :3, 3]
+        np.testing.assert_allclose(skin.pose_points(fk2), expected, atol=1e-14)
+
+    def test_blended_roundtrip(self, body):
+        chain, skin = body
+        fk = chain.forward(random_pose(chain, np.random.default_rng(9)))
+        W = np.zeros((skin.n_vertices, chain.n_joints))
+        np.put_along_axis(W, skin.influence_joints, skin.influence_weights, axis=1)
+        X = skin.pose_points(fk)
+        again = Skin.from_posed_points(chain, fk, X, W)
+        np.testing.assert_allclose(again.rest_vertices, skin.rest_vertices, atol=1e-13)
+
+
+class TestConcatenate:
+    def test_indices_follow_in_order(self, body):
+        chain, skin = body
+        extra = Skin(chain, np.array([[0.0, 0.0, 1.2], [0.1, 0.1, 0.2]]), np.array([0, 3]), name="skirt")
+        both = Skin.concatenate([skin, extra])
+        fk = chain.forward(random_pose(chain, np.random.default_rng(10)))
+        np.testing.assert_array_equal(both.pose_points(fk), np.concatenate([skin.pose_points(fk), extra.pose_points(fk)]))
+        _, J = both.jacobian(fk, [skin.n_vertices + 1])
+        np.testing.assert_allclose(J, extra.jacobian(fk, [1])[1], atol=1e-15)
+
+    def test_other_chain_rejected(self, body):
+        chain, skin = body
+        other, _ = lower_body(sides=("L",))
+        with pytest.raises(KinematicsError, match="skin 'x' is bound to a different chain"):
+            Skin.concatenate([skin, Skin(other, np.zeros((1, 3)), np.array([0]), name="x")])
+
+
 class TestJacobian:
     def test_matches_central_differences(self, body):
         chain, skin = body
