@@ -68,14 +68,22 @@ def perturbed_poses(chain: KinematicChain, x: ArrayLike, spreads: ArrayLike, cou
 
 def best_of_samples(chain: KinematicChain, x: ArrayLike, solve: Callable[[np.ndarray], T],
                     error: Callable[[T], float], spreads: ArrayLike, count: int, seed: int = 0,
-                    include_current: bool = True) -> SamplingResult[T]:
+                    include_current: bool = True, stop_below: float | None = None) -> SamplingResult[T]:
     """Run ``solve`` from ``count`` start poses around ``x``; keep the result of smallest ``error``.
 
-    Non-finite errors count as worse than any finite one.
+    Non-finite errors count as worse than any finite one.  With ``stop_below`` the remaining
+    starts are skipped once a result's error is below it (``starts`` / ``errors`` then hold
+    only the starts tried).
     """
     starts = perturbed_poses(chain, x, spreads, count, seed, include_current)
-    results = [solve(s) for s in starts]
-    errors = np.array([float(error(r)) for r in results])
-    errors = np.where(np.isfinite(errors), errors, np.inf)
+    results: list[T] = []
+    errors: list[float] = []
+    for s in starts:
+        results.append(solve(s))
+        e = float(error(results[-1]))
+        errors.append(e if np.isfinite(e) else np.inf)
+        if stop_below is not None and errors[-1] < stop_below:
+            break
     i = int(np.argmin(errors))
-    return SamplingResult(best=results[i], best_error=float(errors[i]), best_index=i, starts=starts, errors=errors)
+    return SamplingResult(best=results[i], best_error=float(errors[i]), best_index=i,
+                          starts=starts[: len(results)], errors=np.array(errors))

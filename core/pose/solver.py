@@ -167,7 +167,7 @@ def solve_pose(model: PointModel, corr: LineCorrespondences, x0: ArrayLike, opti
 
     sw_data = np.sqrt(corr.weights)
 
-    def evaluate(xv: np.ndarray, scale: np.ndarray | None):
+    def evaluate(xv: np.ndarray, scale: np.ndarray | None) -> tuple[float, float, ChainPose]:
         """Cost, rms, fk, points at a pose; ``scale`` the per-correspondence row factor."""
         fk = chain.forward(xv)
         X = model.pose_points(fk, corr.indices)

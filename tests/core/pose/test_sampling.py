@@ -72,6 +72,18 @@ class TestBestOfSamples:
         assert res.best_error == pytest.approx(errs.min(), abs=0)
         np.testing.assert_allclose(res.errors, errs)
 
+    def test_stop_below_skips_the_rest(self, chain):
+        calls = []
+
+        def solve(s):
+            calls.append(s)
+            return s
+
+        res = best_of_samples(chain, chain.rest_pose(), solve, error=lambda s: 0.0 if len(calls) == 3 else 1.0,
+                              spreads=np.full(chain.layout.size, 0.1), count=10, seed=0, stop_below=0.5)
+        assert len(calls) == 3 and res.best_index == 2 and len(res.starts) == 3
+        np.testing.assert_array_equal(res.errors, [1.0, 1.0, 0.0])
+
     def test_nan_errors_lose(self, chain):
         res = best_of_samples(chain, chain.rest_pose(), solve=lambda s: s,
                               error=lambda s: float("nan") if s[0] == 0 else 1.0,
