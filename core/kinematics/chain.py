@@ -69,9 +69,9 @@ class Joint:
         pos = np.asarray(self.position, dtype=np.float64)
         if pos.shape != (3,) or not np.all(np.isfinite(pos)):
             raise KinematicsError(f"{where}: position must be 3 finite numbers, got {self.position!r}")
-        axes = np.asarray(self.axes, dtype=np.float64).reshape(-1, 3) if np.size(self.axes) else np.zeros((0, 3))
         if np.size(self.axes) % 3:
             raise KinematicsError(f"{where}: axes must be (k, 3), got shape {np.shape(self.axes)}")
+        axes = np.asarray(self.axes, dtype=np.float64).reshape(-1, 3)
         norms = np.linalg.norm(axes, axis=1)
         if not np.all(np.isfinite(axes)) or np.any(np.abs(norms - 1) > 1e-6):
             raise KinematicsError(f"{where}: axes must be finite unit vectors, got norms {norms}")

@@ -46,6 +46,10 @@ class TestJoint:
         with pytest.raises(KinematicsError, match="joint 'knee'.*limits must be"):
             Joint("knee", "hip", [0, 0, 0], [X], [[0.0, 1.0], [0.0, 1.0]])
 
+    def test_rejects_bad_axes_shape(self):
+        with pytest.raises(KinematicsError, match=r"joint 'knee': axes must be \(k, 3\)"):
+            Joint("knee", "hip", [0, 0, 0], [1.0, 0])
+
     def test_rejects_bad_position(self):
         with pytest.raises(KinematicsError, match="joint 'knee'.*position"):
             Joint("knee", "hip", [0, 0])
