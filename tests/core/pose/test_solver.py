@@ -127,6 +127,16 @@ class TestSolvePose:
         assert sol.iterations <= 10
         assert len(sol.cost_history) == len(sol.rms_history) == sol.iterations + 1
 
+    @pytest.mark.parametrize("yaw_true, yaw_start", [(179, 170), (-179, 175), (180, -170)])
+    def test_root_rotation_across_pi(self, scene, yaw_true, yaw_start):
+        truth = scene.truth.copy()
+        truth[:3] = [0, 0, np.deg2rad(yaw_true)]
+        moved = Scene(scene.chain, scene.skin, scene.cameras, truth, truth, scene.segment_of_point)
+        start = truth.copy()
+        start[:3] = [0.05, 0, np.deg2rad(yaw_start)]
+        sol = solve_pose(scene.skin, moved.correspondences(), start)
+        assert sol.converged and max(pose_error(scene.chain, truth, sol.pose)) < 1e-9
+
     def test_half_pixel_noise(self, scene):
         sol = solve_pose(scene.skin, scene.correspondences(noise_px=0.5, seed=3), scene.start)
         rot, trans, joint = pose_error(scene.chain, scene.truth, sol.pose)
