@@ -1,0 +1,183 @@
+"""Kinematic cloth draping (paper §3, Figs. 5-6), vectorised over particles.
+
+Per iteration every segment (see :mod:`.segments`) rotates rigidly about its pivot (the nearest
+fixed point) by the paper's joint: the direction pivot -> particle (the segment's far end) is
+projected onto the pivot's horizontal plane and turned by 90 degrees in it, giving the axis
+``n = up x d_h / |d_h|``; a positive rotation about ``n`` lowers the particle.  When a particle
+passes below the pivot's vertical, ``d_h`` flips and so does the axis: the particle swings back.
+The step is ``min(step, angle to the pivot's downward vertical)`` so that a swinging particle
+comes to rest hanging exactly below its pivot instead of oscillating by +-2 degrees forever.
+
+Contacts: the candidate positions of the moving particles are queried once per iteration; in a
+segment whose candidate comes closer than ``threshold`` to the body, the particle nearest the
+pivot along the chain becomes a fixed point, and the segment turns only the largest fraction of
+the step that keeps every particle of it above ``threshold / 2`` (secant on the two signed
+distances of each particle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kinematics.twist import exp_so3
+from .collision import Collider
+from .frame import horizontal
+from .params import DrapeParams
+from .segments import Segments, find_segments
+
+_EPS = 1e-12
+
+
+@dataclass
+class DrapeState:
+    """Cloth state during draping.
+
+    Attributes:
+        P: (R, C, 3) world positions, metres.
+        fixed: (R, C) fixed points (touching the body, or pinned).
+        pinned: (R, C) particles pinned by the caller (the waistband); never moved.
+        sd: (R, C) last known signed distance of each particle to the body (estimate), metres.
+        iterations: draping iterations performed that moved something.
+    """
+
+    P: np.ndarray
+    fixed: np.ndarray
+    pinned: np.ndarray
+    sd: np.ndarray
+    iterations: int = 0
+
+    def copy(self) -> "DrapeState":
+        return DrapeState(self.P.copy(), self.fixed.copy(), self.pinned.copy(), self.sd.copy(),
+                          self.iterations)
+
+
+def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.ndarray,
+                    mask: np.ndarray) -> np.ndarray:
+    """(n, 3) new positions of the particles ``P[mask]`` rotated about their segment's pivot.
+
+    Args:
+        axis: (S, 3) unit axes; angle: (S,) radians; mask: (R, C) particles to move.
+    """
+    Rm = exp_so3(axis * angle[:, None])
+    s = seg.seg[mask]
+    rel = P[mask] - seg.pivot[s]
+    return seg.pivot[s] + np.einsum("nij,nj->ni", Rm[s], rel)
+
+
+def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angle: np.ndarray,
+                        collider: Collider, params: DrapeParams) -> tuple[np.ndarray, np.ndarray]:
+    """Rotate the segments by ``angle`` (S,) about ``axis`` (S, 3), stopping at the body.
+
+    Updates ``state.P`` and ``state.sd`` in place.  Returns a (S,) mask of the segments that
+    touched and a (R, C) mask of the particle of each that touched (nearest its pivot).
+    """
+    active = seg.valid & (np.abs(angle) > 0)
+    mask = (seg.seg >= 0) & active[np.maximum(seg.seg, 0)]
+    S = angle.shape[0]
+    touched = np.zeros(S, dtype=bool)
+    touch = np.zeros(state.fixed.shape, dtype=bool)
+    if not mask.any():
+        return touched, touch
+    cand = rotate_segments(state.P, seg, axis, angle, mask)
+    sd_c = collider.signed_distance(cand, upper_bound=params.query_bound)
+    s = seg.seg[mask]
+    contact = sd_c < params.threshold
+    key = np.where(contact, seg.key[mask], np.inf)
+    best = np.full(S, np.inf)
+    np.minimum.at(best, s, key)
+    first = contact & (key == best[s])
+    sd_cur = state.sd[mask]
+    alpha = np.ones(S)
+    if contact.any():
+        # largest fraction of the step keeping every contacting particle above threshold / 2
+        # (signed distance interpolated linearly along the arc)
+        num = sd_cur[contact] - 0.5 * params.threshold
+        den = sd_cur[contact] - sd_c[contact]
+        a_p = np.clip(np.where(den > _EPS, num / np.maximum(den, _EPS), 0.0), 0.0, 1.0)
+        np.minimum.at(alpha, s[contact], a_p)
+        touched[s[first]] = True
+        idx = np.nonzero(mask.reshape(-1))[0][first]
+        touch.reshape(-1)[idx] = True
+    partial = alpha < 1.0
+    if partial.any():
+        cand = rotate_segments(state.P, seg, axis, angle * alpha, mask)
+        a = alpha[s]
+        sd_c = np.where(a < 1.0, sd_cur + a * (sd_c - sd_cur), sd_c)
+    state.P[mask] = cand
+    state.sd[mask] = sd_c
+    return touched, touch
+
+
+def swing_axes(seg: Segments, step: float, up: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Fig. 6 joint of every segment: (S, 3) unit axes and (S,) angles (0 for segments at rest)."""
+    d = seg.far - seg.pivot
+    dh = horizontal(d, up)
+    hn = np.linalg.norm(dh, axis=1)
+    phi = np.arctan2(hn, -(d @ up))  # angle from the pivot's downward vertical, [0, pi]
+    rest = (hn < _EPS) | ~seg.valid
+    axis = np.cross(up, dh / np.where(rest, 1.0, hn)[:, None])
+    angle = np.where(rest, 0.0, np.minimum(step, phi))
+    return axis, angle
+
+
+def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -> bool:
+    """One draping iteration in place; returns False when nothing moved (all fixed or at rest)."""
+    seg = find_segments(state.fixed, state.P)
+    axis, angle = swing_axes(seg, params.step, params.up)
+    if not np.any(angle > 0):
+        return False
+    _, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
+    state.fixed |= touch
+    state.iterations += 1
+    return True
+
+
+def lower_until_contact(P: np.ndarray, collider: Collider, params: DrapeParams,
+                        max_steps: int = 200) -> tuple[np.ndarray, np.ndarray]:
+    """Translate a cloth with no fixed point along -up until it is within ``threshold``.
+
+    Sphere tracing: each step lowers by the smallest signed distance minus ``threshold / 2``,
+    which cannot cross the body.  Returns the new (R, C, 3) positions and (R, C) signed distances.
+    """
+    P = P.copy()
+    sd = collider.signed_distance(P.reshape(-1, 3)).reshape(P.shape[:2])
+    for _ in range(max_steps):
+        if sd.min() < params.threshold:
+            return P, sd
+        P -= (sd.min() - 0.5 * params.threshold) * params.up
+        sd = collider.signed_distance(P.reshape(-1, 3)).reshape(P.shape[:2])
+    raise ValueError(f"lower_until_contact: the cloth did not reach the body within {max_steps} "
+                     f"steps (closest distance {sd.min():.3f} m); is the body below it?")
+
+
+def start_state(P: np.ndarray, pinned: np.ndarray, collider: Collider, params: DrapeParams,
+                sd: np.ndarray | None = None) -> DrapeState:
+    """Initial state: particles within ``threshold`` (or pinned) are fixed; an unpinned cloth
+    with no contact is first lowered onto the body."""
+    P = np.array(P, dtype=np.float64)
+    if P.ndim != 3 or P.shape[2] != 3:
+        raise ValueError(f"drape: positions must be (rings, columns, 3), got {P.shape}")
+    pinned = np.asarray(pinned, dtype=bool)
+    if pinned.shape != P.shape[:2]:
+        raise ValueError(f"drape: pinned mask {pinned.shape} does not match the grid {P.shape[:2]}")
+    if sd is None:
+        sd = collider.signed_distance(P.reshape(-1, 3)).reshape(P.shape[:2])
+    fixed = pinned | (sd < params.threshold)
+    if not fixed.any():
+        P, sd = lower_until_contact(P, collider, params)
+        fixed = sd < params.threshold
+    return DrapeState(P, fixed, pinned.copy(), np.asarray(sd, dtype=np.float64).copy())
+
+
+def drape_grid(P: np.ndarray, pinned: np.ndarray, collider: Collider,
+               params: DrapeParams | None = None) -> DrapeState:
+    """Kinematic draping of a (R, C, 3) grid on a collider for ``params.iterations`` iterations
+    (stops early when every particle is fixed or at rest).  No reconstraining here."""
+    params = params or DrapeParams()
+    state = start_state(P, pinned, collider, params)
+    for _ in range(params.iterations):
+        if not kinematic_step(state, collider, params):
+            break
+    return state

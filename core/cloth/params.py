@@ -1,0 +1,62 @@
+"""Parameters of kinematic draping (paper §3)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .frame import WORLD_UP
+
+
+@dataclass
+class DrapeParams:
+    """Draping settings; lengths in metres, angles in degrees.
+
+    Attributes:
+        threshold: a particle closer than this to the body becomes a fixed point.
+        step_deg: rotation per iteration (the paper's 2 degrees).
+        iterations: draping iterations (the paper's 50).
+        max_stretch: a free edge longer than ``max_stretch * rest`` is reconstrained (Fig. 8).
+        reconstrain_iterations: cap on the constraint-projection sweeps.
+        margin: after draping, particles (except the pinned waistband) are pushed to signed
+            distance >= margin.
+        lift_step_deg, lift_max_deg: a skirt column whose initial shape cuts into the posed body
+            is first swung outward about its waistband particle in these steps, at most this far.
+        query_bound: distance queries during the iterations stop at this distance (must exceed
+            the largest per-step particle motion plus ``threshold``).
+        up: (3,) unit world up (gravity is -up).
+    """
+
+    threshold: float = 0.01
+    step_deg: float = 2.0
+    iterations: int = 50
+    max_stretch: float = 1.1
+    reconstrain_iterations: int = 30
+    margin: float = 0.002
+    lift_step_deg: float = 5.0
+    lift_max_deg: float = 120.0
+    query_bound: float = 0.08
+    up: np.ndarray = field(default_factory=lambda: WORLD_UP.copy())
+
+    def __post_init__(self) -> None:
+        for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):
+            v = getattr(self, label)
+            if not np.isfinite(v) or v <= 0:
+                raise ValueError(f"DrapeParams: {label} must be positive, got {v}")
+        if self.max_stretch < 1.0:
+            raise ValueError(f"DrapeParams: max_stretch must be >= 1, got {self.max_stretch}")
+        if self.iterations < 0 or self.reconstrain_iterations < 0:
+            raise ValueError("DrapeParams: iteration counts must be >= 0")
+        if not 0 <= self.margin < self.threshold:
+            raise ValueError(f"DrapeParams: margin must be in [0, threshold), got {self.margin}")
+        up = np.asarray(self.up, dtype=np.float64).reshape(3)
+        n = np.linalg.norm(up)
+        if not np.isfinite(n) or n < 1e-9:
+            raise ValueError(f"DrapeParams: up must be a non-zero vector, got {self.up}")
+        self.up = up / n
+
+    @property
+    def step(self) -> float:
+        """Rotation per iteration, radians."""
+        return np.deg2rad(self.step_deg)

@@ -1,0 +1,139 @@
+"""Drape a skirt grid on a posed body: place, lift, drape, wind, reconstrain, push out."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..kinematics.twist import exp_so3
+from .collision import Collider
+from .drape import DrapeState, kinematic_step
+from .frame import check_transform, horizontal
+from .grid import SkirtGrid
+from .params import DrapeParams
+from .reconstrain import free_edge_stretch, reconstrain
+from .segments import hanging_pivots
+from .wind import Wind, apply_wind
+
+
+@dataclass
+class DrapeResult:
+    """A draped skirt.
+
+    Attributes:
+        positions: (R, C, 3) world positions, metres.
+        fixed: (R, C) fixed points (waistband and particles touching the body).
+        pivot: (R, C) flat index (``i * C + j``) of the fixed particle each particle hangs from.
+        faces: (2 (R-1) C, 3) triangles of the grid as a tube (indices into ``positions.reshape(-1, 3)``).
+        iterations: draping iterations that moved something (<= params.iterations).
+        lifted_columns: columns whose initial shape cut into the body and were swung outward first.
+        stretch_before, max_stretch: largest free-edge length / rest before and after reconstraining.
+        reconstrain_sweeps: constraint sweeps done.
+        min_signed_distance: smallest signed distance of the unpinned particles at the end, metres.
+        wind_stopped: segments stopped by the body during the wind swing.
+        times: seconds per stage ('drape', 'wind', 'reconstrain', 'total').
+    """
+
+    positions: np.ndarray
+    fixed: np.ndarray
+    pivot: np.ndarray
+    faces: np.ndarray
+    iterations: int
+    lifted_columns: int
+    stretch_before: float
+    max_stretch: float
+    reconstrain_sweeps: int
+    min_signed_distance: float
+    wind_stopped: int = 0
+    times: dict = field(default_factory=dict)
+
+
+def lift_columns(state: DrapeState, outward: np.ndarray, collider: Collider,
+                 params: DrapeParams) -> int:
+    """Swing skirt columns that cut into the body outward about their ring-0 particle.
+
+    A column with a particle inside the body (signed distance < 0) rotates about the axis
+    ``up x outward`` through its waistband particle by ``-lift_step_deg`` steps (the far end
+    moves outward and up) until all its particles are at least ``threshold`` away, at most
+    ``lift_max_deg``.  In place on ``state``; returns the number of columns lifted.
+    """
+    R, C = state.fixed.shape
+    need = (state.sd[1:] < 0).any(axis=0)
+    lifted = int(np.count_nonzero(need))
+    if not lifted:
+        return 0
+    axis = np.cross(params.up, outward)
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    Rm = exp_so3(-np.deg2rad(params.lift_step_deg) * axis)  # (C, 3, 3)
+    pivot = state.P[0]
+    for _ in range(int(np.ceil(params.lift_max_deg / params.lift_step_deg))):
+        cols = np.nonzero(need)[0]
+        rel = state.P[1:, cols] - pivot[cols][None]
+        state.P[1:, cols] = pivot[cols][None] + np.einsum("cij,rcj->rci", Rm[cols], rel)
+        state.sd[1:, cols] = collider.signed_distance(state.P[1:, cols].reshape(-1, 3)).reshape(R - 1, -1)
+        need[cols] = (state.sd[1:, cols] < params.threshold).any(axis=0)
+        if not need.any():
+            break
+    state.fixed = state.pinned | (state.sd < params.threshold)
+    return lifted
+
+
+def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
+                params: DrapeParams | None = None, wind: Wind | None = None) -> DrapeResult:
+    """Drape ``skirt`` attached to the pelvis on the posed ``body``.
+
+    Args:
+        skirt: the grid in the pelvis frame (ring 0 = waistband, pinned to the pelvis).
+        pelvis_world: (4, 4) pelvis world transform.
+        body: collision body of the posed body mesh (e.g. ``CollisionBody.build(V, F)``).
+        params: draping settings; wind: optional wind applied after the draping iterations.
+    """
+    params = params or DrapeParams()
+    T = check_transform(pelvis_world, f"{skirt.name}: pelvis_world")
+    t0 = time.perf_counter()
+    P = skirt.place(T)
+    R, C = skirt.shape
+    pinned = np.zeros((R, C), dtype=bool)
+    pinned[0] = True
+    sd = body.signed_distance(P.reshape(-1, 3)).reshape(R, C)
+    state = DrapeState(P, pinned | ((sd >= 0) & (sd < params.threshold)), pinned, sd)
+    outward = horizontal(P[0] - T[:3, 3], params.up)
+    bad = np.linalg.norm(outward, axis=1) < 1e-9
+    if bad.any():
+        raise ValueError(f"{skirt.name}: waistband column {int(np.argmax(bad))} lies on the pelvis' "
+                         "vertical axis; the outward direction is undefined")
+    lifted = lift_columns(state, outward, body, params)
+    for _ in range(params.iterations):
+        if not kinematic_step(state, body, params):
+            break
+    t1 = time.perf_counter()
+    stopped = 0
+    if wind is not None:
+        stopped = apply_wind(state, body, wind.world_direction(T[:3, :3], params.up), wind.force_deg, params)
+    t2 = time.perf_counter()
+    rv, rh = skirt.rest_vertical, skirt.rest_horizontal
+    before = free_edge_stretch(state.P, state.fixed, rv, rh)
+    P, sweeps = settle(state, body, rv, rh, params)
+    t3 = time.perf_counter()
+    move = ~state.pinned
+    min_sd = float(body.signed_distance(P[move]).min())
+    after = free_edge_stretch(P, state.fixed, rv, rh)
+    return DrapeResult(P, state.fixed.copy(), hanging_pivots(state.fixed, P), skirt.faces(),
+                       state.iterations, lifted, before, after, sweeps, min_sd, stopped,
+                       {"drape": t1 - t0, "wind": t2 - t1, "reconstrain": t3 - t2, "total": t3 - t0})
+
+
+def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
+           params: DrapeParams) -> tuple[np.ndarray, int]:
+    """Reconstrain the free particles (Fig. 8), keeping them out of the body, then push every
+    unpinned particle (fixed ones too) to ``margin`` outside it.
+
+    Returns positions (R, C, 3) and the number of constraint sweeps.
+    """
+    P, sweeps = reconstrain(state.P, ~state.fixed, rest_vertical, rest_horizontal, params.max_stretch,
+                            params.reconstrain_iterations, collider=body, margin=params.margin)
+    movable = ~state.pinned
+    P[movable] = body.push_out(P[movable], params.margin)
+    return P, sweeps

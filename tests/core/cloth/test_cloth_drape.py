@@ -1,0 +1,117 @@
+"""core/cloth/drape.py: kinematic draping (paper §3, Figs. 5-6)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drapecap.core.cloth.collision import CollisionBody
+from drapecap.core.cloth.drape import drape_grid, kinematic_step, start_state, swing_axes
+from drapecap.core.cloth.grid import edge_lengths
+from drapecap.core.cloth.params import DrapeParams
+from drapecap.core.cloth.primitives import plane_mesh
+from drapecap.core.cloth.segments import find_segments
+
+TILT = np.deg2rad(20.0)
+NORMAL = np.array([0.0, -np.sin(TILT), np.cos(TILT)])  # plane z = tan(20 deg) y
+
+
+@pytest.fixture(scope="module")
+def tilted_plane() -> CollisionBody:
+    V, F = plane_mesh([0, 0, 0], NORMAL, 3.0, 31)
+    return CollisionBody.build(V, F)
+
+
+def _flat_cloth(R: int = 15, C: int = 15, height: float = 0.6) -> np.ndarray:
+    """Horizontal square cloth, rings along y (ring index increasing with y), 0.5 m side."""
+    y = np.linspace(-0.25, 0.25, R)
+    x = np.linspace(-0.25, 0.25, C)
+    Y, X = np.meshgrid(y, x, indexing="ij")
+    return np.stack([X, Y, np.full_like(X, height)], axis=-1)
+
+
+class TestFig5TiltedPlane:
+    def test_ends_fixed_or_at_rest_and_keeps_ring_distances(self, tilted_plane) -> None:
+        P = _flat_cloth()
+        v0, h0 = edge_lengths(P)
+        params = DrapeParams()
+        state = drape_grid(P, np.zeros(P.shape[:2], bool), tilted_plane, params)
+        assert 0 < state.iterations <= 50
+        # every particle ended fixed on the plane (none left swinging)
+        assert state.fixed.all()
+        dist = state.P.reshape(-1, 3) @ NORMAL
+        # particles stop at threshold / 2 up to the secant (chord vs arc) error of the last step
+        assert dist.min() >= 0.5 * params.threshold - 1e-5
+        assert dist.max() <= params.threshold
+        # a further iteration changes nothing
+        again = state.copy()
+        moved = kinematic_step(again, tilted_plane, params)
+        assert not moved
+        assert np.abs(again.P - state.P).max() <= 1e-9
+        # rotations are rigid per column: ring-to-ring distances preserved
+        v1, h1 = edge_lengths(state.P)
+        assert np.abs(v1 - v0).max() <= 1e-9
+        assert np.abs(h1 - h0).max() <= 1e-9  # all columns moved alike here
+
+    def test_first_contact_is_the_high_edge(self, tilted_plane) -> None:
+        params = DrapeParams()
+        state = start_state(_flat_cloth(), np.zeros((15, 15), bool), tilted_plane, params)
+        # lowering a horizontal cloth onto z = tan(20) y: the y = +0.25 ring touches first
+        np.testing.assert_array_equal(np.nonzero(state.fixed.any(axis=1))[0], [14])
+        assert state.fixed[14].all()
+
+
+class TestFig6Joint:
+    def _chain(self, direction: np.ndarray, n: int = 4) -> tuple[np.ndarray, np.ndarray]:
+        P = np.zeros((n, 1, 3))
+        P[:, 0] = np.arange(n)[:, None] * 0.1 * np.asarray(direction, float)
+        fixed = np.zeros((n, 1), bool)
+        fixed[0] = True
+        return P, fixed
+
+    def test_axis_is_the_projected_direction_turned_90_degrees(self) -> None:
+        P, fixed = self._chain([np.cos(0.3), 0.0, -np.sin(0.3)])  # 0.3 rad below horizontal, +x
+        axis, angle = swing_axes(find_segments(fixed, P), np.deg2rad(2.0), np.array([0, 0, 1.0]))
+        np.testing.assert_allclose(axis[0], [0, 1, 0], atol=1e-12)  # up x x_hat = y_hat
+        assert angle[0] == pytest.approx(np.deg2rad(2.0))
+
+    def test_one_step_lowers_by_two_degrees_rigidly(self) -> None:
+        class Far:
+            def signed_distance(self, points, upper_bound=None):
+                return np.full(len(points), 1.0)
+
+        P, fixed = self._chain([1.0, 0, 0])
+        params = DrapeParams()
+        state = start_state(P, fixed, Far(), params)
+        kinematic_step(state, Far(), params)
+        ang = np.arctan2(-state.P[1:, 0, 2], state.P[1:, 0, 0])
+        np.testing.assert_allclose(ang, np.deg2rad(2.0), atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(np.diff(state.P[:, 0], axis=0), axis=1), 0.1, atol=1e-12)
+
+    def test_swings_back_and_rests_below_the_pivot(self) -> None:
+        class Far:
+            def signed_distance(self, points, upper_bound=None):
+                return np.full(len(points), 1.0)
+
+        # 7 degrees past the vertical on the -x side: it swings back towards +x and stops below
+        a = np.deg2rad(7.0)
+        P, fixed = self._chain([-np.sin(a), 0.0, -np.cos(a)])
+        params = DrapeParams()
+        state = start_state(P, fixed, Far(), params)
+        xs = []
+        for _ in range(6):
+            kinematic_step(state, Far(), params)
+            xs.append(state.P[-1, 0, 0])
+        assert xs[0] > P[-1, 0, 0]  # moved back towards the vertical (+x)
+        np.testing.assert_allclose(state.P[:, 0, :2], 0.0, atol=1e-12)  # hanging straight down
+        assert not kinematic_step(state, Far(), params)  # at rest
+
+
+class TestLowering:
+    def test_refuses_a_cloth_with_nothing_below(self) -> None:
+        class Receding:  # the body keeps its distance: never reached
+            def signed_distance(self, points, upper_bound=None):
+                return np.full(len(points), 1.0)
+
+        with pytest.raises(ValueError, match="did not reach the body"):
+            drape_grid(_flat_cloth(), np.zeros((15, 15), bool), Receding())

@@ -1,0 +1,41 @@
+"""core/cloth/mesh_distance.py: exact closest points on triangles."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drapecap.core.cloth.mesh_distance import check_mesh, closest_on_triangles, exact_distance
+
+A, B, C = np.array([0.0, 0, 0]), np.array([1.0, 0, 0]), np.array([0.0, 1, 0])
+
+
+class TestClosestOnTriangles:
+    @pytest.mark.parametrize("p, q", [((0.2, 0.3, 0.7), (0.2, 0.3, 0)),      # face interior
+                                      ((-1.0, -2.0, 0.5), (0, 0, 0)),        # vertex A
+                                      ((3.0, -1.0, 0.0), (1, 0, 0)),         # vertex B
+                                      ((0.5, -0.4, 0.1), (0.5, 0, 0)),       # edge AB
+                                      ((-0.3, 0.6, 0.0), (0, 0.6, 0)),       # edge AC
+                                      ((1.0, 1.0, 0.2), (0.5, 0.5, 0))])     # edge BC
+    def test_regions(self, p, q) -> None:
+        out = closest_on_triangles(np.array(p), A, B, C)
+        np.testing.assert_allclose(out, q, atol=1e-12)
+
+
+class TestExactDistance:
+    def test_square_of_two_triangles(self) -> None:
+        V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+        F = np.array([[0, 1, 2], [0, 2, 3]])
+        P = np.array([[0.5, 0.5, 0.3], [2.0, 0.5, 0.0], [-1.0, -1.0, 1.0]])
+        np.testing.assert_allclose(exact_distance(P, V, F), [0.3, 1.0, np.sqrt(3)], atol=1e-12)
+
+
+class TestCheckMesh:
+    def test_errors_name_the_mesh_and_field(self) -> None:
+        V = np.zeros((4, 3))
+        with pytest.raises(ValueError, match="legs: face index out of range"):
+            check_mesh(V, np.array([[0, 1, 4]]), "legs")
+        with pytest.raises(ValueError, match="legs: faces must be integer"):
+            check_mesh(V, np.array([[0.0, 1, 2]]), "legs")
+        with pytest.raises(ValueError, match="legs: vertices must be"):
+            check_mesh(np.zeros((4, 2)), np.array([[0, 1, 2]]), "legs")
