@@ -1,0 +1,95 @@
+"""Level-set segmentation on synthetic person-like scenes (see conftest.py)."""
+
+import cv2
+import numpy as np
+import pytest
+
+from drapecap.core.correspondence.silhouette_metrics import mask_iou as iou
+from drapecap.core.segmentation.levelset import segment
+from drapecap.core.segmentation.params import LevelSetParams
+
+
+def perimeter(mask: np.ndarray) -> float:
+    contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_LIST, cv2.CHAIN_APPROX_NONE)
+    return float(sum(cv2.arcLength(c, True) for c in contours))
+
+
+class TestSegment:
+    def test_clean_scene_from_shifted_dilated_prior(self, clean_scene):
+        s = clean_scene
+        r = segment(s.image, s.prior)
+        score = iou(r.mask, s.truth)
+        print(f"\nclean: IoU {score:.4f} (prior {iou(s.prior, s.truth):.3f}), {r.diagnostics.time_ms:.1f} ms, "
+              f"{r.diagnostics.iterations} steps, scale {r.diagnostics.scale:.2f}")
+        assert iou(s.prior, s.truth) < 0.8
+        assert score >= 0.95
+        assert r.diagnostics.converged
+        assert ((r.phi > 0) == r.mask).all()
+
+    def test_shape_term_pulls_towards_prior(self, clean_scene):
+        s = clean_scene
+        free = segment(s.image, s.prior, LevelSetParams(shape_weight=0.0)).mask
+        mid = segment(s.image, s.prior, LevelSetParams(shape_weight=0.3)).mask
+        pinned = segment(s.image, s.prior, LevelSetParams(shape_weight=3.0)).mask
+        a, b, c = (iou(m, s.prior) for m in (free, mid, pinned))
+        assert a < b - 0.03 < c - 0.06
+        assert c >= 0.97
+        assert iou(free, s.truth) > iou(mid, s.truth) > iou(pinned, s.truth)
+
+    def test_no_image_evidence_keeps_prior(self, clean_scene):
+        flat = np.full_like(clean_scene.image, 100)
+        r = segment(flat, clean_scene.prior, LevelSetParams(nu=0.0))
+        assert (r.mask == clean_scene.prior).all()
+
+    def test_larger_nu_gives_smoother_contour(self, noisy_scene):
+        s = noisy_scene
+        rough = segment(s.image, s.prior, LevelSetParams(nu=0.3, median_filter=0)).mask
+        smooth = segment(s.image, s.prior, LevelSetParams(nu=3.0, median_filter=0)).mask
+        assert perimeter(smooth) < 0.6 * perimeter(rough)
+
+    def test_impulse_noise_and_occlusion_with_prior_and_plate(self, noisy_scene):
+        s = noisy_scene
+        r = segment(s.image, s.prior, plate=s.plate)
+        bare = segment(s.image, s.prior, LevelSetParams(median_filter=0, shape_weight=0.0))
+        score = iou(r.mask, s.truth)
+        print(f"\nnoisy: IoU {score:.4f} with prior+plate ({r.diagnostics.time_ms:.1f} ms); "
+              f"{iou(bare.mask, s.truth):.4f} without median, shape term or plate")
+        assert score >= 0.9
+
+    def test_plate_helps_on_camouflaged_background(self, striped_scene):
+        s = striped_scene
+        without = iou(segment(s.image, s.prior).mask, s.truth)
+        r = segment(s.image, s.prior, plate=s.plate)
+        with_plate = iou(r.mask, s.truth)
+        print(f"\nstripes: IoU {without:.4f} without plate, {with_plate:.4f} with plate "
+              f"({r.diagnostics.time_ms:.1f} ms, plate sigma {r.diagnostics.plate_sigma:.2f}, "
+              f"share {r.diagnostics.plate_share:.2f})")
+        assert with_plate > without + 0.03
+        assert with_plate >= 0.93
+
+    def test_downscaled_matches_full_resolution(self, clean_scene):
+        s = clean_scene
+        full = segment(s.image, s.prior, LevelSetParams(max_pixels=10 ** 7))
+        small = segment(s.image, s.prior)
+        assert full.diagnostics.scale == 1.0 and small.diagnostics.scale < 0.7
+        assert iou(full.mask, small.mask) >= 0.98
+
+    def test_roi_and_outside_fill(self, clean_scene):
+        s = clean_scene
+        r = segment(s.image, s.prior)
+        x0, y0, x1, y1 = r.diagnostics.roi
+        ys, xs = np.nonzero(s.prior)
+        assert x0 < xs.min() and y0 < ys.min() and x1 > xs.max() and (y1 > ys.max() or y1 == 480)
+        assert r.phi[0, 0] == -LevelSetParams().margin
+
+    def test_empty_prior(self, clean_scene):
+        r = segment(clean_scene.image, np.zeros((480, 640), bool))
+        assert not r.mask.any() and r.diagnostics.roi is None
+
+    def test_bad_inputs_name_the_view(self, clean_scene):
+        with pytest.raises(ValueError, match="cam3.*prior_mask"):
+            segment(clean_scene.image, np.zeros((10, 10), bool), name="cam3")
+        with pytest.raises(ValueError, match="cam3.*image"):
+            segment(clean_scene.image[..., 0], clean_scene.prior, name="cam3")
+        with pytest.raises(ValueError, match="cam3.*plate"):
+            segment(clean_scene.image, clean_scene.prior, plate=clean_scene.image[:10], name="cam3")
