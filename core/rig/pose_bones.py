@@ -50,7 +50,12 @@ def written_bones(subject: SubjectChain) -> list[str]:
 
 
 def posed_matrices(subject: SubjectChain, fk: ChainPose, bones: list[str] | None = None) -> dict[str, np.ndarray]:
-    """Bone -> (4, 4) posed armature-space matrix ``A^-1 G A R_b`` (Blender's PoseBone.matrix)."""
+    """Bone -> (4, 4) posed armature-space matrix ``A^-1 G A R_b`` (Blender's PoseBone.matrix).
+
+    ``G`` is the motion of the bone's segment; this is what Blender computes for bones below the
+    pelvis when the written bones get :func:`bone_locals` and the others keep an identity basis.
+    Bones outside the pelvis's subtree are not moved by Blender although their segment is the pelvis.
+    """
     arm = subject.armature
     A, Ai = arm.matrix_world, np.linalg.inv(arm.matrix_world)
     G = subject.bone_transforms(fk)

@@ -120,6 +120,23 @@ def scheme_rig() -> Callable[..., tuple[ArmatureData, dict[str, str]]]:
     return build
 
 
+def blender_pose(arm: ArmatureData, basis: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Posed armature-space matrices as Blender computes them: ``P = P_parent (R_parent^-1 R) basis``."""
+    P: dict[str, np.ndarray] = {}
+    todo = [n for n in arm.names if arm.bone(n).parent is None]
+    while todo:
+        n = todo.pop(0)
+        b = arm.bone(n)
+        B = basis.get(n, np.eye(4))
+        if b.parent is None:
+            P[n] = b.rest_local @ B
+        else:
+            Rp = arm.bone(b.parent).rest_local
+            P[n] = P[b.parent] @ np.linalg.inv(Rp) @ b.rest_local @ B
+        todo += arm.children[n]
+    return P
+
+
 class RigFactory:
     """Helpers handed to tests by the ``rigs`` fixture (conftest modules cannot be imported)."""
 
@@ -127,6 +144,7 @@ class RigFactory:
     scheme_bones = staticmethod(scheme_bones)
     make_armature = staticmethod(make_armature)
     landmarks = staticmethod(landmarks)
+    blender_pose = staticmethod(blender_pose)
 
 
 @pytest.fixture
