@@ -67,7 +67,7 @@ def legs_body(hip_flexion_deg: tuple[float, float] = (0.0, 0.0),
     for leg, side in enumerate((1.0, -1.0)):
         hip = np.array([side * hip_half_width, 0.0, hip_height])
         down = np.array([0.0, 0.0, -length])
-        flex = exp_so3(np.deg2rad(hip_flexion_deg[leg]) * np.array([1.0, 0, 0]))
+        flex = exp_so3(np.deg2rad(hip_flexion_deg[leg]) * np.array([-1.0, 0, 0]))  # foot to -Y
         abd = exp_so3(np.deg2rad(hip_abduction_deg[leg]) * np.array([0, -side, 0.0]))
         V, F = cylinder_mesh(hip, hip + abd @ flex @ down, radius, rings, segments)
         Vs.append(V)

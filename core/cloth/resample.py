@@ -31,9 +31,9 @@ def tube_axis(V: np.ndarray, F: np.ndarray, up: np.ndarray = UP_LOCAL, name: str
     n = cross / np.maximum(2 * area, 1e-300)[:, None]
     M = (n * area[:, None]).T @ n
     w, U = np.linalg.eigh(M)
-    if w[0] > 0.5 * w[1]:
-        raise ValueError(f"{name}: not tube-shaped (normal scatter eigenvalues {np.round(w, 4)} "
-                         "have no clearly smallest one)")
+    if w[0] > 0.5 * w[1] or w[1] < 0.25 * w[2]:
+        raise ValueError(f"{name}: not tube-shaped (normal scatter eigenvalues {np.round(w, 4)}: "
+                         "a tube has one small and two similar large ones)")
     axis = U[:, 0]
     if abs(axis @ up) < 0.3:
         raise ValueError(f"{name}: the tube's axis {np.round(axis, 3)} is not roughly vertical in the "

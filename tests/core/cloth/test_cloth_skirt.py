@@ -1,0 +1,70 @@
+"""core/cloth/skirt.py: draping a skirt on a posed legs body (paper §3, Figs. 7-8)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drapecap.core.cloth.frame import transform_points
+from drapecap.core.cloth.grid import edge_lengths
+from drapecap.core.cloth.params import DrapeParams
+from drapecap.core.cloth.skirt import drape_skirt
+from drapecap.core.cloth.wind import Wind
+
+TOLERANCE = 1e-3  # metres: how far inside the exact solid a particle may be reported
+
+
+class TestDrapeSkirt:
+    def test_no_particle_inside_the_body(self, skirt, posed_legs) -> None:
+        name, legs = posed_legs
+        r = drape_skirt(skirt, legs.pelvis, legs.body)
+        sd = legs.exact_sd(r.positions[1:])  # ring 0 is the waistband, pinned to the pelvis
+        assert sd.min() >= -TOLERANCE, f"{name}: a particle {-sd.min():.4f} m inside the legs"
+        assert r.min_signed_distance >= DrapeParams().margin - TOLERANCE
+
+    def test_waistband_stays_on_the_pelvis(self, skirt, posed_legs) -> None:
+        _, legs = posed_legs
+        r = drape_skirt(skirt, legs.pelvis, legs.body)
+        np.testing.assert_array_equal(r.positions[0], skirt.place(legs.pelvis)[0])
+        assert r.fixed[0].all()
+
+    def test_shapes_and_triangulation(self, skirt, posed_legs) -> None:
+        _, legs = posed_legs
+        r = drape_skirt(skirt, legs.pelvis, legs.body)
+        assert r.positions.shape == (20, 48, 3) and r.fixed.shape == (20, 48)
+        assert r.faces.shape == (2 * 19 * 48, 3) and r.faces.max() == 20 * 48 - 1
+        assert 0 < r.iterations <= 50
+        # every particle hangs from a fixed particle of its own column (rings above it)
+        piv = r.pivot
+        assert r.fixed.reshape(-1)[piv.reshape(-1)].all()
+        np.testing.assert_array_equal(piv % 48, np.broadcast_to(np.arange(48), (20, 48)))
+        assert np.all(piv // 48 <= np.arange(20)[:, None])
+
+    def test_standing_skirt_hangs_straight(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("standing")
+        r = drape_skirt(skirt, legs.pelvis, legs.body)
+        # waist 1.3 m (radius 0.207 m) clears legs reaching 0.18 m: the flared skirt swings in
+        # to hang vertically below the waistband, ring distances unchanged
+        np.testing.assert_allclose(r.positions[:, :, :2], np.broadcast_to(r.positions[0, :, :2], (20, 48, 2)),
+                                   atol=1e-9)
+        v, _ = edge_lengths(r.positions)
+        np.testing.assert_allclose(v, skirt.rest_vertical, atol=1e-9)
+        assert r.fixed[1:].sum() == 0
+
+    def test_raised_leg_lifts_the_front(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("left_leg_raised_60")
+        r = drape_skirt(skirt, legs.pelvis, legs.body)
+        local = transform_points(np.linalg.inv(legs.pelvis), r.positions)
+        front_left = local[-1, 1:6]  # hem columns in front of the raised left leg
+        back = local[-1, 22:27]
+        assert front_left[:, 2].mean() > back[:, 2].mean() + 0.1  # hem raised by the thigh
+        assert front_left[:, 1].mean() < -0.3  # and carried forward
+        assert r.lifted_columns > 0
+
+
+class TestReconstrainInDrape:
+    def test_wind_stretch_is_reconstrained_below_threshold(self, skirt, standing_yawed) -> None:
+        legs = standing_yawed
+        params = DrapeParams(max_stretch=1.1)
+        r = drape_skirt(skirt, legs.pelvis, legs.body, params, Wind(np.array([0, 1.0, 0]), 20.0))
+        assert r.stretch_before > 2.0  # the wind swings free columns away from blocked ones
+        assert r.max_stretch <= 1.1 + 1e-9
