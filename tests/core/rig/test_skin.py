@@ -8,7 +8,7 @@ import pytest
 from drapecap.core.rig.armature import ArmatureData, Bone
 from drapecap.core.rig.errors import RigError
 from drapecap.core.rig.pose_bones import bone_locals
-from drapecap.core.rig.skin import SkinnedMesh, joint_weights, subject_skin, unweighted_vertices
+from drapecap.core.rig.skin import SkinnedMesh, bones_outside_pelvis, joint_weights, subject_skin, unweighted_vertices
 from drapecap.core.rig.subject_chain import build_subject_chain
 
 
@@ -64,6 +64,15 @@ class TestJointWeights:
         with pytest.raises(RigError, match=r"mesh 'Torso' has no weights for the leg bones of armature 'mixamo_rig' "
                                            r"\(mixamorig:LeftUpLeg, "):
             joint_weights(sub, _mesh(["mixamorig:Spine", "mixamorig:LeftLeg"], np.array([[1.0, 0.0]] * 3), "Torso"))
+
+
+class TestBonesOutsidePelvis:
+    def test_unreal_root_with_weights(self, scheme_rig):
+        sub = build_subject_chain(scheme_rig("unreal")[0])
+        mesh = _mesh(["root", "calf_l", "pelvis", "spine_01"], np.array([[0.5, 0.5, 0, 0], [0, 0, 1.0, 1.0]]))
+        assert bones_outside_pelvis(sub, mesh) == ["root"]
+        mesh = _mesh(["root", "calf_l"], np.array([[0.0, 1.0]]))
+        assert bones_outside_pelvis(sub, mesh) == []
 
 
 class TestSubjectSkin:
