@@ -31,7 +31,8 @@ class Collider(Protocol):
 
     def signed_distance(self, points: np.ndarray, upper_bound: float | None = None) -> np.ndarray: ...
 
-    def push_out(self, points: np.ndarray, margin: float) -> np.ndarray: ...
+    def push_out(self, points: np.ndarray, margin: float = 0.0, passes: int = 2,
+                 upper_bound: float | None = None) -> np.ndarray: ...
 
 
 def _interior_lattice(level: int) -> np.ndarray:
@@ -223,15 +224,22 @@ class CollisionBody:
         _, idx, plane, _ = self._query(P)
         return P - plane[:, None] * self.normals[idx]
 
-    def push_out(self, points: np.ndarray, margin: float = 0.0, passes: int = 2) -> np.ndarray:
-        """(N, 3) points moved along the nearest sample's normal to signed distance >= margin."""
+    def push_out(self, points: np.ndarray, margin: float = 0.0, passes: int = 2,
+                 upper_bound: float | None = None) -> np.ndarray:
+        """(N, 3) points moved along the nearest sample's normal to signed distance >= margin.
+
+        With ``upper_bound`` (> margin), points farther than it from every sample are taken to
+        be outside and left alone (faster; wrong for points deep inside).
+        """
         P = np.array(points, dtype=np.float64).reshape(-1, 3)
+        rows = np.arange(P.shape[0])
         for _ in range(passes):
-            sd, idx, plane, _ = self._query(P)
+            sd, idx, plane, _ = self._query(P[rows], upper_bound)
             move = sd < margin
             if not move.any():
                 break
-            P[move] += (margin - plane[move])[:, None] * self.normals[idx[move]]
+            rows, idx, plane = rows[move], idx[move], plane[move]
+            P[rows] += (margin - plane)[:, None] * self.normals[idx]
         return P
 
     def nearest_vertex(self, points: np.ndarray) -> np.ndarray:

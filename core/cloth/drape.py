@@ -8,7 +8,8 @@ passes below the pivot's vertical, ``d_h`` flips and so does the axis: the parti
 The step is ``min(step, angle to the pivot's downward vertical)`` so that a swinging particle
 comes to rest hanging exactly below its pivot instead of oscillating by +-2 degrees forever.
 
-Contacts: the candidate positions of the moving particles are queried once per iteration; in a
+Contacts: the candidate positions of the moving particles are queried once per iteration (only
+those whose last distance minus their motion might fall below ``threshold``); in a
 segment whose candidate comes closer than ``threshold`` to the body, the particle nearest the
 pivot along the chain becomes a fixed point, and the segment turns only the largest fraction of
 the step that keeps every particle of it above ``threshold / 2`` (secant on the two signed
@@ -38,7 +39,9 @@ class DrapeState:
         P: (R, C, 3) world positions, metres.
         fixed: (R, C) fixed points (touching the body, or pinned).
         pinned: (R, C) particles pinned by the caller (the waistband); never moved.
-        sd: (R, C) last known signed distance of each particle to the body (estimate), metres.
+        sd: (R, C) signed distance of each particle to the body, metres: exact where ``exact``,
+            else a lower bound.
+        exact: (R, C) None or mask of particles whose ``sd`` is exact (None = all).
         iterations: draping iterations performed that moved something.
     """
 
@@ -46,11 +49,16 @@ class DrapeState:
     fixed: np.ndarray
     pinned: np.ndarray
     sd: np.ndarray
+    exact: np.ndarray | None = None
     iterations: int = 0
+
+    def __post_init__(self) -> None:
+        if self.exact is None:
+            self.exact = np.ones(self.fixed.shape, dtype=bool)
 
     def copy(self) -> "DrapeState":
         return DrapeState(self.P.copy(), self.fixed.copy(), self.pinned.copy(), self.sd.copy(),
-                          self.iterations)
+                          self.exact.copy(), self.iterations)
 
 
 def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.ndarray,
@@ -81,16 +89,27 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     if not mask.any():
         return touched, touch
     cand = rotate_segments(state.P, seg, axis, angle, mask)
-    sd_c = collider.signed_distance(cand, upper_bound=params.query_bound)
-    s = seg.seg[mask]
-    contact = sd_c < params.threshold
-    key = np.where(contact, seg.key[mask], np.inf)
-    best = np.full(S, np.inf)
-    np.minimum.at(best, s, key)
-    first = contact & (key == best[s])
+    old = state.P[mask]
     sd_cur = state.sd[mask]
+    # a particle moving by d from signed distance >= sd stays at >= sd - d: query only the
+    # particles that might come within the threshold, keep a lower bound for the others
+    lower = sd_cur - np.linalg.norm(cand - old, axis=1)
+    near = lower < params.threshold
+    sd_c = lower
+    if near.any():
+        sd_c[near] = collider.signed_distance(cand[near], upper_bound=params.query_bound)
+    exact_c = near & (sd_c < params.query_bound)
+    s = seg.seg[mask]
+    contact = near & (sd_c < params.threshold)
     alpha = np.ones(S)
     if contact.any():
+        stale = contact & ~state.exact[mask]
+        if stale.any():  # the secant needs the true distance where the particle is now
+            sd_cur[stale] = collider.signed_distance(old[stale])
+        key = np.where(contact, seg.key[mask], np.inf)
+        best = np.full(S, np.inf)
+        np.minimum.at(best, s, key)
+        first = contact & (key == best[s])
         # largest fraction of the step keeping every contacting particle above threshold / 2
         # (signed distance interpolated linearly along the arc)
         num = sd_cur[contact] - 0.5 * params.threshold
@@ -100,13 +119,16 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
         touched[s[first]] = True
         idx = np.nonzero(mask.reshape(-1))[0][first]
         touch.reshape(-1)[idx] = True
-    partial = alpha < 1.0
-    if partial.any():
+    a = alpha[s]
+    if np.any(a < 1.0):
         cand = rotate_segments(state.P, seg, axis, angle * alpha, mask)
-        a = alpha[s]
-        sd_c = np.where(a < 1.0, sd_cur + a * (sd_c - sd_cur), sd_c)
+        part = a < 1.0
+        interp = np.where(near, sd_cur + a * (sd_c - sd_cur), sd_cur - np.linalg.norm(cand - old, axis=1))
+        sd_c = np.where(part, interp, sd_c)
+        exact_c &= ~part
     state.P[mask] = cand
     state.sd[mask] = sd_c
+    state.exact[mask] = exact_c
     return touched, touch
 
 

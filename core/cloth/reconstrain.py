@@ -20,6 +20,9 @@ from .collision import Collider
 from .grid import edge_lengths
 
 
+_PUSH_BOUND = 0.03  # metres: a sweep never drags a particle deeper than this into the body
+
+
 def _edge_groups(R: int, C: int) -> list[tuple[np.ndarray, np.ndarray]]:
     """Colour groups of grid edges as flat index pairs (a, b); edges in a group share no particle."""
     ring = np.arange(R)[:, None] * C
@@ -65,7 +68,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             1.0 = the rest "minimal distance", which converges worse: over-projection can cycle).
         collider, margin: if given, the particles moved by a sweep are pushed out of the body
             to ``margin`` after it, so that pulling cloth together never drags it through a limb.
-        stall: stop when the worst violation has not dropped by 0.1 % over this many sweeps.
+        stall: stop when the worst violation has not dropped by 1 % over this many sweeps.
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
     """
@@ -110,9 +113,9 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         if not changed:
             return X.reshape(R, C, 3), sweeps - 1
         history.append(worst)
-        if len(history) > stall and worst > (1.0 - 1e-3) * history[-1 - stall]:
+        if len(history) > stall and worst > (1.0 - 1e-2) * history[-1 - stall]:
             break  # stalled: the remaining constraints are infeasible (or nearly so)
         if collider is not None:
             moved = np.any(X != X0, axis=1)
-            X[moved] = collider.push_out(X[moved], margin)
+            X[moved] = collider.push_out(X[moved], margin, passes=1, upper_bound=margin + _PUSH_BOUND)
     return X.reshape(R, C, 3), sweeps

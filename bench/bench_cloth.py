@@ -1,0 +1,104 @@
+"""Benchmark of kinematic cloth draping (core/cloth): structure build, draping, wind, reconstraining.
+
+A 20 x 48 skirt (960 particles) on a two-cylinder legs body (2004 vertices, 4000 triangles) in
+three poses; every figure is the mean over ``--runs`` runs (default 20) on this machine.  Also
+measures the collision body's accuracy against the exact signed distance of the solid cylinders.
+
+Run: ``.venv/bin/python bench/bench_cloth.py [--runs 20]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from drapecap.core.cloth import CollisionBody, DrapeParams, SurfaceSampler, Wind, drape_skirt, skirt_from_measures
+from drapecap.core.cloth.primitives import capped_cylinder_sd, legs_body
+
+POSES = {
+    "standing": {},
+    "legs apart 20 deg": {"hip_abduction_deg": (20.0, 20.0)},
+    "left leg raised 60 deg": {"hip_flexion_deg": (60.0, 0.0)},
+}
+PELVIS = np.eye(4)
+PELVIS[2, 3] = 0.9
+
+
+def _mean_ms(f, runs: int) -> tuple[float, object]:
+    out = f()  # warm-up
+    t = time.perf_counter()
+    for _ in range(runs):
+        out = f()
+    return (time.perf_counter() - t) / runs * 1e3, out
+
+
+def bench_draping(runs: int) -> None:
+    skirt = skirt_from_measures(1.3, 1.9, 0.6, rings=20, columns=48)
+    V0, F, _, _ = legs_body()
+    sampler_ms, sampler = _mean_ms(lambda: SurfaceSampler(V0, F, 0.02), runs)
+    print(f"skirt {skirt.shape[0]} x {skirt.shape[1]} = {skirt.local.shape[0] * skirt.local.shape[1]} particles; "
+          f"body {V0.shape[0]} vertices, {F.shape[0]} triangles, {sampler.Ws.shape[0]} surface samples")
+    print(f"once per body mesh: SurfaceSampler {sampler_ms:.2f} ms\n")
+    head = (f"{'pose':24s} {'wind':>9s} {'build':>7s} {'drape':>7s} {'wind':>7s} {'recon':>7s} {'total':>7s}"
+            f" {'build+total':>11s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s} {'min sd':>7s}")
+    print(head + "\n" + "-" * len(head))
+    for name, pose in POSES.items():
+        V, F, _, axes = legs_body(**pose)
+        build_ms, body = _mean_ms(lambda: CollisionBody.from_sampler(sampler, V), runs)
+        for wind in (None, Wind(np.array([0.0, 1.0, 0.0]), 15.0)):
+            times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
+            r = drape_skirt(skirt, PELVIS, body, DrapeParams(), wind)
+            for _ in range(runs):
+                r = drape_skirt(skirt, PELVIS, body, DrapeParams(), wind)
+                for k in times:
+                    times[k] += r.times[k] * 1e3 / runs
+            exact = np.minimum(*(capped_cylinder_sd(r.positions[1:].reshape(-1, 3), a[0], a[1], 0.08) for a in axes))
+            label = "none" if wind is None else "front 15"
+            print(f"{name:24s} {label:>9s} {build_ms:7.2f} {times['drape']:7.2f} {times['wind']:7.2f} "
+                  f"{times['reconstrain']:7.2f} {times['total']:7.2f} {build_ms + times['total']:11.2f} "
+                  f"{r.iterations:5d} {r.lifted_columns:6d} {r.stretch_before:6.2f} -> {r.max_stretch:4.2f} "
+                  f"{r.reconstrain_sweeps:6d} {exact.min() * 1e3:5.1f}mm")
+    print("\ntimes in ms (mean); build = CollisionBody.from_sampler for the pose; stretch = largest free edge /"
+          " rest before -> after reconstraining (threshold 1.1); min sd = exact distance of the closest"
+          " unpinned particle to the solid legs")
+
+
+def bench_collision(runs: int) -> None:
+    V, F, _, axes = legs_body()
+    rng = np.random.default_rng(0)
+    P = rng.uniform([-0.3, -0.3, 0.2], [0.3, 0.3, 0.95], (20000, 3))
+    exact = np.minimum(*(capped_cylinder_sd(P, a[0], a[1], 0.08) for a in axes))
+    near = np.abs(exact) < 0.05
+    smooth = near & (P[:, 2] < 0.8)  # away from the sharp rims of the hip caps
+    Q = P[near][:1000]
+    print(f"\ncollision body accuracy vs the exact solid (points within 5 cm of the legs; 'smooth' = the "
+          f"cylinder sides, 'all' includes the sharp cap rims); query of 1000 such points")
+    head = (f"{'spacing':>8s} {'samples':>8s} {'build':>7s} {'query':>7s} {'q<=8cm':>7s} {'smooth max':>10s}"
+            f" {'all p99':>8s} {'all max':>8s} {'sign errs':>9s}")
+    print(head + "\n" + "-" * len(head))
+    for spacing in (0.01, 0.015, 0.02, 0.03):
+        sampler = SurfaceSampler(V, F, spacing)
+        build_ms, body = _mean_ms(lambda: CollisionBody.from_sampler(sampler, V), runs)
+        q_ms, _ = _mean_ms(lambda: body.signed_distance(Q), runs)
+        qb_ms, _ = _mean_ms(lambda: body.signed_distance(Q, upper_bound=0.08), runs)
+        err = np.abs(body.signed_distance(P) - exact)
+        sign = np.count_nonzero((np.sign(body.signed_distance(P)) != np.sign(exact)) & near)
+        print(f"{spacing * 100:6.1f}cm {body.samples.shape[0]:8d} {build_ms:7.2f} {q_ms:7.2f} {qb_ms:7.2f} "
+              f"{err[smooth].max() * 1e3:8.2f}mm {np.percentile(err[near], 99) * 1e3:6.2f}mm "
+              f"{err[near].max() * 1e3:6.2f}mm {sign:5d}/{np.count_nonzero(near)}")
+    print("times in ms (mean); build per pose from a SurfaceSampler; 'q<=8cm' = query bounded at 8 cm as"
+          " during draping; the default spacing is 2 cm")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=20)
+    args = ap.parse_args()
+    bench_draping(args.runs)
+    bench_collision(args.runs)
+
+
+if __name__ == "__main__":
+    main()
