@@ -16,8 +16,9 @@ from mathutils import Matrix
 from ..core.rig.armature import ArmatureData, Bone
 from ..core.rig.errors import RigError
 from ..core.rig.pose_bones import pose_from_bone_matrices
-from ..core.rig.skin import SkinnedMesh
-from ..core.rig.subject_chain import SubjectChain
+from ..core.kinematics.skinning import Skin
+from ..core.rig.skin import SkinnedMesh, subject_skin
+from ..core.rig.subject_chain import SubjectChain, build_subject_chain
 
 CLASSES: tuple = ()
 
@@ -120,6 +121,18 @@ def read_skinned_mesh(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Object
         for g in v.groups:
             W[i, g.group] = g.weight
     return SkinnedMesh(mesh_obj.name, V, tri.reshape(-1, 3), names, W)
+
+
+def load_subject(armature_obj: bpy.types.Object, body_obj: bpy.types.Object | None = None,
+                 bone_map: Mapping[str, str] | None = None) -> tuple[SubjectChain, Skin | None]:
+    """The subject chain of an armature object (roles detected, ``bone_map`` overriding) and its body skin.
+
+    Raises RigError (before anything is changed) for a rig without legs, a bone map naming a
+    missing bone, or a body mesh not skinned to the armature.
+    """
+    subject = build_subject_chain(read_armature(armature_obj), bone_map=bone_map)
+    skin = None if body_obj is None else subject_skin(subject, read_skinned_mesh(body_obj, armature_obj))
+    return subject, skin
 
 
 def read_pose_matrices(armature_obj: bpy.types.Object, bones: list[str] | None = None) -> dict[str, np.ndarray]:

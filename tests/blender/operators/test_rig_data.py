@@ -12,8 +12,8 @@ bpy = pytest.importorskip("bpy")
 
 from drapecap.core.rig import (ArmatureData, RigError, bone_locals, bone_rest_matrix, build_subject_chain,  # noqa: E402
                                find_roles, subject_skin)
-from drapecap.operators.rig_data import (read_armature, read_chain_pose, read_pose_matrices,  # noqa: E402
-                                         read_skinned_mesh, write_pose_keyframes)
+from drapecap.operators.rig_data import (load_subject, read_armature, read_chain_pose,  # noqa: E402
+                                         read_pose_matrices, read_skinned_mesh, write_pose_keyframes)
 
 # The naming schemes and leg geometry of the core tests (a conftest module cannot be imported by name).
 _spec = importlib.util.spec_from_file_location(
@@ -167,6 +167,30 @@ class TestWritePoseKeyframes:
             assert [k.co[0] for k in fc.keyframe_points] == [5.0, 6.0], fc.data_path
         np.testing.assert_allclose(read_chain_pose(obj, sub, frame=5), random_pose(sub, 20), atol=1e-5)
 
+    @pytest.mark.parametrize("mode", ["XYZ", "ZXY", "QUATERNION"])
+    def test_rotation_stays_continuous_through_180_degrees(self, scene, mode):
+        """Keys of a pelvis turning 150..230 deg: no Euler wrap-around, no quaternion sign flip."""
+        obj, _ = scheme_object("blender", modes={"pelvis": mode})
+        sub = build_subject_chain(read_armature(obj))
+        yaws = np.radians(np.arange(150, 231, 10))
+        for f, yaw in enumerate(yaws, start=1):
+            x = sub.chain.rest_pose()
+            x[:3] = [0.0, 0.0, yaw]  # log_se3 wraps this at 180 deg; the keys must not
+            write_pose_keyframes(obj, bone_locals(sub, sub.chain.forward(x)), f)
+        path = "rotation_quaternion" if mode == "QUATERNION" else "rotation_euler"
+        keys = np.array([[k.co[1] for k in fc.keyframe_points] for fc in fcurves(obj)
+                         if fc.data_path == f'pose.bones["pelvis"].{path}'])
+        assert keys.shape == (4 if mode == "QUATERNION" else 3, len(yaws))
+        if mode == "QUATERNION":
+            assert np.all(np.einsum("if,if->f", keys[:, 1:], keys[:, :-1]) > 0.99)
+        else:
+            # world yaw is about the pelvis bone's local Y (the bone points up)
+            np.testing.assert_allclose(np.diff(keys, axis=1), [[0] * 8, [np.radians(10)] * 8, [0] * 8], atol=1e-5)
+        for f, yaw in enumerate(yaws, start=1):
+            back = read_chain_pose(obj, sub, frame=f)
+            assert np.degrees(np.linalg.norm(back[:3])) == pytest.approx(360 - np.degrees(yaw) if yaw > np.pi
+                                                                          else np.degrees(yaw), abs=1e-3)
+
     def test_local_axes_do_not_matter(self, scene):
         """A knee bending about its local Z (shin rolled 90 deg): 60 deg flexion reads back as 60 deg, same world pose."""
         bones, _ = schemes.scheme_bones("blender")
@@ -186,6 +210,26 @@ class TestWritePoseKeyframes:
             worlds.append({b: (P[b] @ np.linalg.inv(np.array(obj.data.bones[b].matrix_local))) for b in P})
         for b in worlds[0]:
             np.testing.assert_allclose(worlds[0][b], worlds[1][b], atol=1e-5, err_msg=b)
+
+
+class TestLoadSubject:
+    def test_bone_map_for_arbitrary_names(self, scene):
+        bones, expected = schemes.scheme_bones("mixamo")
+        new = {b[0]: f"b{i}" for i, b in enumerate(bones)}
+        obj = make_armature_object("Odd", [(new[n], None if p is None else new[p], h, t) for n, p, h, t in bones])
+        body = body_mesh(obj)
+        sub, skin = load_subject(obj, body, {r: new[b] for r, b in expected.items()})
+        assert sub.roles == {r: new[b] for r, b in expected.items()}
+        assert skin.n_vertices == 400 and skin.name == "Body"
+
+    def test_errors(self, scene):
+        obj, _ = scheme_object("blender")
+        other = bpy.data.objects.new("Loose", bpy.data.meshes.new("Loose"))
+        bpy.context.scene.collection.objects.link(other)
+        with pytest.raises(RigError, match="mesh 'Loose' has no Armature modifier"):
+            load_subject(obj, other)
+        with pytest.raises(RigError, match="role 'foot.R' names bone 'RightFoot'"):
+            load_subject(obj, None, {"foot.R": "RightFoot"})
 
 
 class TestReadSkinnedMesh:
