@@ -40,3 +40,32 @@ demo: venv
 
 clean:
 	rm -rf $(VENV) build dist out
+
+# --- Installable extension (docs/install.md): one zip per platform with bundled scipy/OpenCV wheels. ---
+# Wheels are downloaded once into $XDG_CACHE_HOME/drapecap-wheels (or ~/.cache/drapecap-wheels).
+.PHONY: package package-linux test-compat
+
+package: venv
+	$(PY) -m drapecap.packaging --out dist
+
+package-linux: venv
+	$(PY) -m drapecap.packaging --platform linux-x64 --out dist
+
+# Compatibility run of tests/blender on Python 3.13 with the newest bpy served for it (not part of `make test`).
+# numpy and bpy are left to pip (requirements.txt pins the 3.11 ones); the other pins are kept.
+PYTHON313 ?= python3.13
+VENV313   := .venv313
+PY313     := $(VENV313)/bin/python
+PYENV313   = $(shell pyenv versions --bare 2>/dev/null | grep -E '^3\.13' | tail -1)
+
+$(VENV313)/.installed: requirements.txt
+	PYENV_VERSION=$(PYENV313) $(PYTHON313) -m venv $(VENV313)
+	$(PY313) -m pip install --quiet --upgrade pip
+	grep -v -E '^(bpy|numpy)==' requirements.txt > $(VENV313)/requirements-compat.txt
+	$(PY313) -m pip install --quiet bpy -r $(VENV313)/requirements-compat.txt
+	ln -sfn "$(CURDIR)" "$$($(PY313) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/drapecap"
+	touch $@
+
+test-compat: $(VENV313)/.installed
+	$(PY313) -c 'import sys, bpy, numpy, scipy, cv2; print("Python", sys.version.split()[0], "bpy", bpy.app.version_string, "numpy", numpy.__version__, "scipy", scipy.__version__, "cv2", cv2.__version__)'
+	$(PY313) -m pytest -q tests/blender

@@ -140,7 +140,8 @@ def installed(linux_zip, probe_site, shared_data, tmp_path_factory) -> dict:
 
 def site_packages(report: dict) -> Path:
     """The user repository's wheel site-packages, where Blender unpacks bundled wheels."""
-    return Path(report["resources"], "extensions", ".local", "lib", "python3.11", "site-packages")
+    python = f"python{sys.version_info.major}.{sys.version_info.minor}"  # the probe runs this same Python
+    return Path(report["resources"], "extensions", ".local", "lib", python, "site-packages")
 
 
 class TestLinuxZip:
