@@ -33,10 +33,33 @@ def _evaluated(obj: bpy.types.Object) -> bpy.types.Object:
     return obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
 
 
+_CLAMPING_CONSTRAINTS = {"LIMIT_ROTATION", "LIMIT_LOCATION", "LIMIT_SCALE", "LIMIT_DISTANCE"}
+
+
 def _check_armature(obj: bpy.types.Object) -> None:
     if obj is None or obj.type != "ARMATURE":
-        kind = "nothing" if obj is None else f"a {obj.type.lower()} object"
-        raise RigError(f"'{getattr(obj, 'name', None)}' is {kind}, not an armature")
+        t = "" if obj is None else obj.type.lower()
+        kind = "nothing" if obj is None else f"{'an' if t[0] in 'aeiou' else 'a'} {t} object"
+        raise RigError(f"'{getattr(obj, 'name', None)}' is not an armature (it is {kind})")
+    if obj.mode == "EDIT":
+        raise RigError(f"armature '{obj.name}' is in Edit Mode; leave it first (its bone data is not current)")
+
+
+def check_writable(armature_obj: bpy.types.Object, bones) -> None:
+    """Raise RigError if a bone to be keyed has a constraint that would override its keys (e.g. Rigify's DEF bones).
+
+    Limit constraints are allowed (they only clamp). Call before tracking, so nothing is written.
+    """
+    _check_armature(armature_obj)
+    for name in bones:
+        pb = armature_obj.pose.bones.get(name)
+        if pb is None:
+            raise RigError(f"armature '{armature_obj.name}' has no pose bone '{name}'")
+        for c in pb.constraints:
+            if c.enabled and c.influence > 0 and c.type not in _CLAMPING_CONSTRAINTS:
+                raise RigError(f"armature '{armature_obj.name}': bone '{name}' has constraint '{c.name}' ({c.type}) "
+                               f"which would override its keyframes; map the roles to the bones you animate "
+                               f"(e.g. Rigify's FK controls) with a bone map")
 
 
 def read_armature(obj: bpy.types.Object) -> ArmatureData:
@@ -176,13 +199,11 @@ def write_pose_keyframes(armature_obj: bpy.types.Object, bone_locals: Mapping[st
     continuous with the bone's current value); location is keyed for ``location_bones``
     (default: the bones whose parent is not written, i.e. the root, e.g. the pelvis) and set
     without a key on the others; scale is set to the matrix's (1 for rigid poses) without a key.
-    Keying a frame that already has keys replaces them.
+    Keying a frame that already has keys replaces them. Raises RigError (before writing anything)
+    for a missing bone or one whose constraints would override the keys (:func:`check_writable`).
     """
-    _check_armature(armature_obj)
+    check_writable(armature_obj, list(bone_locals))
     pose = armature_obj.pose
-    missing = [b for b in bone_locals if b not in pose.bones]
-    if missing:
-        raise RigError(f"armature '{armature_obj.name}' has no pose bones {missing}")
     if location_bones is None:
         location_bones = [b for b in bone_locals
                           if pose.bones[b].parent is None or pose.bones[b].parent.name not in bone_locals]

@@ -129,7 +129,7 @@ class TestReadArmature:
 
     def test_not_an_armature(self, scene):
         me = bpy.data.objects.new("Empty", None)
-        with pytest.raises(RigError, match="'Empty' is a empty object, not an armature"):
+        with pytest.raises(RigError, match=r"'Empty' is not an armature \(it is an empty object\)"):
             read_armature(me)
 
 
@@ -166,6 +166,17 @@ class TestWritePoseKeyframes:
         for fc in curves:
             assert [k.co[0] for k in fc.keyframe_points] == [5.0, 6.0], fc.data_path
         np.testing.assert_allclose(read_chain_pose(obj, sub, frame=5), random_pose(sub, 20), atol=1e-5)
+
+    def test_constrained_bone_is_refused_before_writing(self, scene):
+        obj, _ = scheme_object("blender")
+        sub = build_subject_chain(read_armature(obj))
+        obj.pose.bones["shin.L"].constraints.new("LIMIT_ROTATION")  # clamps only: fine
+        c = obj.pose.bones["shin.R"].constraints.new("COPY_ROTATION")
+        c.name = "Follow"
+        with pytest.raises(RigError, match=r"bone 'shin.R' has constraint 'Follow' \(COPY_ROTATION\) which would "
+                                           r"override its keyframes"):
+            write_pose_keyframes(obj, bone_locals(sub, sub.chain.forward(random_pose(sub, 0))), 1)
+        assert obj.animation_data is None  # nothing keyed
 
     @pytest.mark.parametrize("mode", ["XYZ", "ZXY", "QUATERNION"])
     def test_rotation_stays_continuous_through_180_degrees(self, scene, mode):
