@@ -18,7 +18,6 @@ from dataclasses import dataclass
 THIGH_WORDS: tuple[str, ...] = ("thigh", "upleg", "upperleg", "femur", "hip")
 SHIN_WORDS: tuple[str, ...] = ("shin", "calf", "lowerleg", "leg", "knee", "shank", "tibia")
 FOOT_WORDS: tuple[str, ...] = ("foot", "ankle")
-PELVIS_WORDS: tuple[str, ...] = ("pelvis", "hips", "hip", "root")
 PREFIX_RANK: dict[str, int] = {"DEF": 0, "": 1, "ORG": 2, "MCH": 3}  # Rigify: deform bones first
 
 _PREFIX = re.compile(r"^(DEF|ORG|MCH)[-_.]", re.IGNORECASE)

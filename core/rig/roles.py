@@ -46,13 +46,15 @@ def _bone_list(arm: ArmatureData) -> str:
     return ", ".join(names[:_MAX_LISTED]) + more
 
 
+_EXAMPLES = {"thigh": ("thigh.{s}", "{W}UpLeg", "thigh_{l}", "{W}Hip", "upperleg01.{s}", "DEF-thigh.{s}"),
+             "shin": ("shin.{s}", "{W}Leg", "calf_{l}", "{W}Knee", "lowerleg01.{s}", "DEF-shin.{s}"),
+             "foot": ("foot.{s}", "{W}Foot", "foot_{l}", "{W}Ankle", "DEF-foot.{s}")}
+
+
 def _examples(role: str, side: str) -> str:
-    """Typical names of a role, for error messages."""
-    w = {"thigh": ("thigh", "UpLeg", "upperleg01", "Hip"), "shin": ("shin", "Leg", "calf", "lowerleg01", "Knee"),
-         "foot": ("foot", "Foot", "foot", "foot", "Ankle")}[role]
-    word = _SIDE_NAMES[side].capitalize()
-    return "/".join([f"{w[0]}.{side}", f"{word}{w[1]}", f"{w[2]}_{side.lower()}", f"{w[3]}.{side}"]
-                    + ([f"{word}{w[4]}"] if len(w) > 4 else []) + [f"DEF-{w[0]}.{side}"])
+    """Typical names of a role, for error messages: ``shin.L/LeftLeg/calf_l/...``."""
+    names = [e.format(s=side, l=side.lower(), W=_SIDE_NAMES[side].capitalize()) for e in _EXAMPLES[role]]
+    return "/".join(names) + " (any namespace:, side marker or DEF-/ORG-/MCH- prefix)"
 
 
 def check_bone_map(arm: ArmatureData, bone_map: Mapping[str, str], source: str = "bone map") -> dict[str, str]:

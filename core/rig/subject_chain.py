@@ -137,6 +137,11 @@ def _joint_frames(arm: ArmatureData, roles: Mapping[str, str], frame: BodyFrame
         out = L if s == "L" else -L  # lateral = away from the midline
         knee, ankle = arm.head(roles[f"shin.{s}"]), arm.head(roles[f"foot.{s}"])
         toe = toe_point(arm, roles[f"foot.{s}"], frame.up)
+        for (ra, a), (rb, b) in (((f"thigh.{s}", hip[s]), (f"shin.{s}", knee)), ((f"shin.{s}", knee), (f"foot.{s}", ankle)),
+                                 ((f"foot.{s}", ankle), ("toe", toe))):
+            if np.linalg.norm(b - a) < 1e-6:
+                raise RigError(f"armature '{arm.name}': the joints at the heads of '{roles[ra]}' ({ra}) and "
+                               f"{'its toe' if rb == 'toe' else repr(roles[rb]) + f' ({rb})'} coincide in the rest pose")
         T, S, f = _unit(knee - hip[s]), _unit(ankle - knee), _unit(toe - ankle)
         # hip: flexion (knee forward), abduction (knee outward), internal rotation (front turns medially)
         a1 = _oriented(L, T, frame.forward)

@@ -9,6 +9,7 @@ import pytest
 
 from drapecap.core.bvh.parse import read_bvh
 from drapecap.core.rig.armature import ArmatureData
+from drapecap.core.rig.bone_map import load_bone_map, save_bone_map
 from drapecap.core.rig.errors import RigError
 from drapecap.core.rig.roles import ROLES, check_bone_map, find_roles
 
@@ -72,7 +73,7 @@ class TestFindRoles:
         for what in ("no left hip (thigh.L)", "no left knee (shin.L)", "no left ankle (foot.L)",
                      "no right hip (thigh.R)", "no right knee (shin.R)", "no right ankle (foot.R)"):
             assert what in msg
-        assert "shin.L/LeftLeg/calf_l" in msg and "bones are: pelvis, spine" in msg
+        assert "looked for shin.L/LeftLeg/calf_l/LeftKnee/lowerleg01.L/DEF-shin.L" in msg and "bones are: pelvis, spine" in msg
 
     def test_shin_not_below_thigh(self, rigs, scheme_rig):
         bones, _ = rigs.scheme_bones("blender")
@@ -112,6 +113,13 @@ class TestFindRoles:
             find_roles(renamed)
         bone_map = {r: new[b] for r, b in expected.items()}
         assert find_roles(renamed, bone_map) == bone_map
+
+    def test_json_bone_map_for_arbitrary_names(self, rigs, scheme_rig, tmp_path):
+        arm, expected = scheme_rig("unreal")
+        new = {n: f"Knochen {i}" for i, n in enumerate(arm.names)}
+        save_bone_map(tmp_path / "map.json", {r: new[b] for r, b in expected.items()})
+        assert find_roles(_rename(rigs, arm, new), load_bone_map(tmp_path / "map.json")) == \
+            {r: new[b] for r, b in expected.items()}
 
     def test_partial_bone_map_fixes_only_its_roles(self, rigs, scheme_rig):
         arm, expected = scheme_rig("rigify")

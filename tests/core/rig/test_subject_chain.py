@@ -120,6 +120,15 @@ class TestKneeHinge:
         assert sub.knee_rest_bend["L"] == pytest.approx(0.0, abs=1e-12)
 
 
+class TestDegenerate:
+    def test_zero_length_shin(self, rigs):
+        bones, _ = rigs.scheme_bones("blender")
+        bones = [(n, p, h, t) if n != "foot.R" else (n, p, rigs.landmarks("R")["knee"], t) for n, p, h, t in bones]
+        with pytest.raises(RigError, match=r"armature 'Armature': the joints at the heads of 'shin.R' \(shin.R\) and "
+                                           r"'foot.R' \(foot.R\) coincide"):
+            build_subject_chain(rigs.make_armature(bones))
+
+
 class TestSigns:
     """Positive angles are the anatomical directions on both legs (rig faces -Y, left = +X)."""
 
