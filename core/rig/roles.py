@@ -54,7 +54,7 @@ _EXAMPLES = {"thigh": ("thigh.{s}", "{W}UpLeg", "thigh_{l}", "{W}Hip", "upperleg
 def _examples(role: str, side: str) -> str:
     """Typical names of a role, for error messages: ``shin.L/LeftLeg/calf_l/...``."""
     names = [e.format(s=side, l=side.lower(), W=_SIDE_NAMES[side].capitalize()) for e in _EXAMPLES[role]]
-    return "/".join(names) + " (any namespace:, side marker or DEF-/ORG-/MCH- prefix)"
+    return "/".join(names)
 
 
 def check_bone_map(arm: ArmatureData, bone_map: Mapping[str, str], source: str = "bone map") -> dict[str, str]:
@@ -123,7 +123,8 @@ def find_roles(arm: ArmatureData, bone_map: Mapping[str, str] | None = None) -> 
         errors += errs
     if errors:
         raise RigError(f"armature '{arm.name}': " + "; ".join(errors)
-                       + f"; bones are: {_bone_list(arm)} (give a bone map for other names)")
+                       + f" (with any namespace:, side marker or DEF-/ORG-/MCH- prefix); bones are: {_bone_list(arm)}"
+                       f" (give a bone map for other names)")
     roles = {"pelvis": fixed.get("pelvis") or _pelvis(arm, roles["thigh.L"], roles["thigh.R"]), **roles}
     for role in ROLES[1:]:
         if not arm.is_below(roles[role], roles["pelvis"]):
