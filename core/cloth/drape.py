@@ -18,7 +18,7 @@ distances of each particle).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -51,6 +51,7 @@ class DrapeState:
     sd: np.ndarray
     exact: np.ndarray | None = None
     iterations: int = 0
+    layout: tuple | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.exact is None:
@@ -144,9 +145,20 @@ def swing_axes(seg: Segments, step: float, up: np.ndarray) -> tuple[np.ndarray, 
     return axis, angle
 
 
+def current_segments(state: DrapeState) -> Segments:
+    """Segments of the state, re-using the layout of the previous call while the fixed mask is
+    unchanged (pivots are fixed particles and do not move; far ends are re-read)."""
+    cached = state.layout
+    if cached is not None and not cached[1].loose and np.array_equal(cached[0], state.fixed):
+        return cached[1].refreshed(state.P)
+    seg = find_segments(state.fixed, state.P)
+    state.layout = (state.fixed.copy(), seg)
+    return seg
+
+
 def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -> bool:
     """One draping iteration in place; returns False when nothing moved (all fixed or at rest)."""
-    seg = find_segments(state.fixed, state.P)
+    seg = current_segments(state)
     axis, angle = swing_axes(seg, params.step, params.up)
     if not np.any(angle > 0):
         return False

@@ -20,24 +20,22 @@ from .collision import Collider
 from .grid import edge_lengths
 
 
-_PUSH_BOUND = 0.03  # metres: a sweep never drags a particle deeper than this into the body
+_PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into the body
+_PUSH_EVERY = 1  # sweeps between push-outs
 
 
-def _edge_groups(R: int, C: int) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Colour groups of grid edges as flat index pairs (a, b); edges in a group share no particle."""
-    ring = np.arange(R)[:, None] * C
-    groups = []
-    ks = np.arange(C)
-    parity = [ks[(ks % 2 == 0) & (ks < C - C % 2)], ks[ks % 2 == 1]]
-    if C % 2:
-        parity.append(np.array([C - 1]))
-    for k in parity:
-        groups.append(((ring + k[None]).reshape(-1), (ring + ((k + 1) % C)[None]).reshape(-1)))
-    for start in (0, 1):
-        i = np.arange(start, R - 1, 2)[:, None]
-        cols = np.arange(C)[None]
-        groups.append(((i * C + cols).reshape(-1), ((i + 1) * C + cols).reshape(-1)))
-    return groups
+def _edge_groups(R: int, C: int) -> list[tuple[tuple, tuple, str, tuple]]:
+    """Colour groups of grid edges as slice pairs into (R, C, ...) arrays; no particle is in two
+    edges of a group.  Each item: (index of end a, index of end b, 'h' or 'v', index of the rest)."""
+    full = slice(None)
+    last = C - C % 2  # even pairs (0, 1), (2, 3), ... below this column
+    return [
+        ((full, slice(0, last, 2)), (full, slice(1, last, 2)), "h", (full, slice(0, last, 2))),
+        ((full, slice(1, C - 1, 2)), (full, slice(2, C, 2)), "h", (full, slice(1, C - 1, 2))),
+        ((full, slice(C - 1, C)), (full, slice(0, 1)), "h", (full, slice(C - 1, C))),  # wrap
+        ((slice(0, R - 1, 2),), (slice(1, R, 2),), "v", (slice(0, R - 1, 2),)),
+        ((slice(1, R - 1, 2),), (slice(2, R, 2),), "v", (slice(1, R - 1, 2),)),
+    ]
 
 
 def free_edge_stretch(P: np.ndarray, fixed: np.ndarray, rest_vertical: np.ndarray,
@@ -66,8 +64,9 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         max_stretch: threshold ratio; edges longer than ``max_stretch * rest`` are projected.
         target: ratio they are projected to (default halfway between 1 and ``max_stretch``;
             1.0 = the rest "minimal distance", which converges worse: over-projection can cycle).
-        collider, margin: if given, the particles moved by a sweep are pushed out of the body
-            to ``margin`` after it, so that pulling cloth together never drags it through a limb.
+        collider, margin: if given, the particles moved are pushed out of the body to ``margin``
+            every two sweeps, so that pulling cloth together never drags it through a limb (the
+            caller pushes out once more at the end).
         stall: stop when the worst violation has not dropped by 1 % over this many sweeps.
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
@@ -80,42 +79,41 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         target = 1.0 + 0.5 * (max_stretch - 1.0)
     if not 1.0 <= target <= max_stretch:
         raise ValueError(f"reconstrain: target {target} must lie in [1, max_stretch={max_stretch}]")
-    X = P.reshape(-1, 3).copy()
-    w = np.asarray(weights, dtype=np.float64).reshape(-1)
-    if w.size != R * C or np.any(w < 0):
+    X = np.array(P, dtype=np.float64)
+    w = np.asarray(weights, dtype=np.float64)
+    if w.shape != (R, C) or np.any(w < 0):
         raise ValueError(f"reconstrain: weights must be (R, C) = {(R, C)} and >= 0")
-    groups = _edge_groups(R, C)
-    rests = []
-    for a, b in groups:
-        vertical = (a // C) != (b // C)
-        rv = rest_vertical.reshape(-1)[np.minimum(a, (R - 1) * C - 1)]
-        rh = rest_horizontal.reshape(-1)[a]
-        rests.append(np.where(vertical, rv, rh))
+    groups = []
+    for ia, ib, kind, ir in _edge_groups(R, C):
+        rest = (rest_horizontal if kind == "h" else rest_vertical)[ir]
+        wa, wb = w[ia], w[ib]
+        wsum = wa + wb
+        groups.append((ia, ib, rest, wa[..., None], wb[..., None], wsum > 0, np.where(wsum > 0, wsum, 1.0)))
     sweeps = 0
     history: list[float] = []
     for sweeps in range(1, max_iterations + 1):
         changed = False
         worst = 1.0
-        X0 = X.copy() if collider is not None else X
-        for (a, b), r in zip(groups, rests):
-            d = X[b] - X[a]
-            L = np.linalg.norm(d, axis=1)
-            wsum = w[a] + w[b]
-            bad = (L > max_stretch * r) & (wsum > 0)
+        if collider is not None and (sweeps - 1) % _PUSH_EVERY == 0:
+            X0 = X.copy()
+        for ia, ib, rest, wa, wb, movable, wsum in groups:
+            A, B = X[ia], X[ib]  # views into X
+            d = B - A
+            L = np.sqrt(np.einsum("...k,...k->...", d, d))
+            bad = (L > max_stretch * rest) & movable
             if not bad.any():
                 continue
             changed = True
-            worst = max(worst, float(np.max(L[bad] / r[bad])))
-            a_, b_, d_, L_, ws = a[bad], b[bad], d[bad], L[bad], wsum[bad]
-            corr = ((L_ - target * r[bad]) / L_ / ws)[:, None] * d_
-            X[a_] += w[a_, None] * corr
-            X[b_] -= w[b_, None] * corr
+            worst = max(worst, float(np.max(L[bad] / rest[bad])))
+            f = np.where(bad, (L - target * rest) / (np.where(bad, L, 1.0) * wsum), 0.0)[..., None] * d
+            A += wa * f
+            B -= wb * f
         if not changed:
-            return X.reshape(R, C, 3), sweeps - 1
+            return X, sweeps - 1
         history.append(worst)
         if len(history) > stall and worst > (1.0 - 1e-2) * history[-1 - stall]:
             break  # stalled: the remaining constraints are infeasible (or nearly so)
-        if collider is not None:
-            moved = np.any(X != X0, axis=1)
+        if collider is not None and (sweeps % _PUSH_EVERY == 0 or sweeps == max_iterations):
+            moved = np.any(X != X0, axis=-1)
             X[moved] = collider.push_out(X[moved], margin, passes=1, upper_bound=margin + _PUSH_BOUND)
-    return X.reshape(R, C, 3), sweeps
+    return X, sweeps

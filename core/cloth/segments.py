@@ -25,7 +25,8 @@ class Segments:
     Attributes:
         seg: (R, C) segment id of each particle, -1 for fixed and frozen particles.
         pivot: (S, 3) pivot positions; pivot_index: (S,) flat particle index of the pivot, -1 if unused.
-        far: (S, 3) position of the segment's particle farthest along the chain from the pivot.
+        far: (S, 3) position of the segment's particle farthest along the chain from the pivot;
+            far_index: (S,) its flat index, -1 if unused.
         key: (R, C) chain order from the pivot (smaller = closer), inf outside segments.
         valid: (S,) segment has particles.
     """
@@ -34,8 +35,19 @@ class Segments:
     pivot: np.ndarray
     pivot_index: np.ndarray
     far: np.ndarray
+    far_index: np.ndarray
     key: np.ndarray
     valid: np.ndarray
+    loose: bool = False
+
+    def refreshed(self, P: np.ndarray) -> "Segments":
+        """The same layout with pivot and far-end positions re-read from (R, C, 3) positions
+        (valid while the fixed mask is unchanged and no column is loose)."""
+        flat = P.reshape(-1, 3)
+        v = self.valid[:, None]
+        return Segments(self.seg, np.where(v, flat[np.maximum(self.pivot_index, 0)], 0.0),
+                        self.pivot_index, np.where(v, flat[np.maximum(self.far_index, 0)], 0.0),
+                        self.far_index, self.key, self.valid, self.loose)
 
 
 def column_extent(fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -89,7 +101,7 @@ def find_segments(fixed: np.ndarray, P: np.ndarray) -> Segments:
     valid = pivot_index >= 0
     pivot = np.where(valid[:, None], flat[np.maximum(pivot_index, 0)], 0.0)
     far = np.where(valid[:, None], flat[np.maximum(far_index, 0)], 0.0)
-    return Segments(seg, pivot, pivot_index, far, key, valid)
+    return Segments(seg, pivot, pivot_index, far, far_index, key, valid, bool(loose.size))
 
 
 def hanging_pivots(fixed: np.ndarray, P: np.ndarray) -> np.ndarray:

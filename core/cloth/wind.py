@@ -14,10 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .collision import Collider
-from .drape import DrapeState, rotate_with_contact
+from .drape import DrapeState, current_segments, rotate_with_contact
 from .frame import horizontal
 from .params import DrapeParams
-from .segments import find_segments
 
 
 @dataclass
@@ -62,7 +61,7 @@ def apply_wind(state: DrapeState, collider: Collider, direction: np.ndarray, for
     axis_w = np.cross(w, up)
     n_sub = int(np.ceil(abs(force_deg) / params.step_deg))
     sub = np.deg2rad(force_deg) / n_sub
-    seg = find_segments(state.fixed, state.P)
+    seg = current_segments(state)
     S = seg.pivot.shape[0]
     axis = np.broadcast_to(axis_w, (S, 3))
     stopped = ~seg.valid
