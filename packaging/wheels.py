@@ -10,6 +10,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -142,6 +143,19 @@ def unbundled_requirements(wheel: Path) -> list[str]:
     return missing
 
 
+def _download_into(directory: Path, cmd: list[str]) -> subprocess.CompletedProcess[str]:
+    """Run a ``pip download`` command (its ``--dest`` replaced) into a private folder, then move each wheel
+    into ``directory`` with an atomic rename, so concurrent builds never see a half-written wheel."""
+    directory.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=".download-", dir=directory) as tmp:
+        cmd = list(cmd)
+        cmd[cmd.index("--dest") + 1] = tmp
+        run = subprocess.run(cmd, capture_output=True, text=True)
+        for wheel in Path(tmp).glob("*.whl"):
+            os.replace(wheel, directory / wheel.name)
+    return run
+
+
 def ensure_wheels(platform: Platform, pins: dict[str, str], cache: Path | None = None) -> list[Path]:
     """Every bundled wheel for ``platform`` and each Python in :data:`PYTHONS`, downloading what is not cached.
 
@@ -154,10 +168,8 @@ def ensure_wheels(platform: Platform, pins: dict[str, str], cache: Path | None =
     for python, cp_tag in PYTHONS:
         found = cached_wheels(directory, pins, cp_tag)
         if found is None:
-            directory.mkdir(parents=True, exist_ok=True)
-            cmd = pip_download_command(platform, python, cp_tag, pins, directory)
             print(f"downloading wheels for {platform.name} / Python {python} into {directory}", flush=True)
-            run = subprocess.run(cmd, capture_output=True, text=True)
+            run = _download_into(directory, pip_download_command(platform, python, cp_tag, pins, Path()))
             found = cached_wheels(directory, pins, cp_tag)
             if run.returncode != 0 or found is None:
                 raise WheelDownloadError(
@@ -166,6 +178,10 @@ def ensure_wheels(platform: Platform, pins: dict[str, str], cache: Path | None =
                 )
         wheels.update(found)
     for wheel in sorted(wheels):
-        if extra := unbundled_requirements(wheel):
+        try:
+            extra = unbundled_requirements(wheel)
+        except zipfile.BadZipFile:
+            raise RuntimeError(f"{wheel}: corrupt cached wheel; delete it and build again") from None
+        if extra:
             raise RuntimeError(f"{wheel.name} needs {extra}, which is not bundled: add it to BUNDLED")
     return sorted(wheels)

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import subprocess
 import zipfile
 from pathlib import Path
 
 import pytest
 
+import drapecap.packaging.wheels as wheels_module
+
 from drapecap.packaging.platforms import PLATFORMS, PYTHONS
 from drapecap.packaging.wheels import (
-    BUNDLED, WheelName, cache_root, cached_wheels, normalize, pins_from_requirements, pip_download_command,
-    unbundled_requirements,
+    BUNDLED, WheelDownloadError, WheelName, cache_root, cached_wheels, ensure_wheels, normalize,
+    pins_from_requirements, pip_download_command, unbundled_requirements,
 )
 
 SCIPY_311 = "scipy-1.17.1-cp311-cp311-manylinux_2_27_x86_64.manylinux_2_28_x86_64.whl"
@@ -121,3 +124,34 @@ class TestUnbundledRequirements:
     def test_other_runtime_dependency_is_reported(self, tmp_path):
         w = _fake_wheel(tmp_path / "x-1.0-py3-none-any.whl", ["numpy", 'pillow>=10; python_version >= "3.9"'])
         assert unbundled_requirements(w) == ['pillow>=10; python_version >= "3.9"']
+
+
+class TestEnsureWheels:
+    def _cache(self, root: Path) -> Path:
+        plat = root / "linux-x64"
+        plat.mkdir(parents=True)
+        for name in (SCIPY_311, SCIPY_313, OPENCV):
+            _fake_wheel(plat / name, ["numpy"])
+        return plat
+
+    def test_warm_cache_needs_no_pip(self, tmp_path, monkeypatch):
+        self._cache(tmp_path)
+        monkeypatch.setattr(wheels_module, "_download_into", lambda *a: pytest.fail("pip was called"))
+        got = ensure_wheels(PLATFORMS["linux-x64"], PINS, tmp_path)
+        assert [p.name for p in got] == sorted([OPENCV, SCIPY_311, SCIPY_313])
+
+    def test_failed_download_is_a_wheel_download_error(self, tmp_path, monkeypatch):
+        failed = subprocess.CompletedProcess([], 1, "", "ERROR: network is unreachable")
+        monkeypatch.setattr(wheels_module, "_download_into", lambda *a: failed)
+        with pytest.raises(WheelDownloadError, match=r"(?s)linux-x64 / Python 3\.11.*network is unreachable"):
+            ensure_wheels(PLATFORMS["linux-x64"], PINS, tmp_path)
+
+    def test_corrupt_cached_wheel_names_the_file(self, tmp_path):
+        (self._cache(tmp_path) / SCIPY_313).write_bytes(b"truncated")
+        with pytest.raises(RuntimeError, match=r"scipy-1\.17\.1-cp313.*corrupt cached wheel"):
+            ensure_wheels(PLATFORMS["linux-x64"], PINS, tmp_path)
+
+    def test_unbundled_dependency_is_refused(self, tmp_path):
+        _fake_wheel(self._cache(tmp_path) / OPENCV, ["numpy", "pillow"])
+        with pytest.raises(RuntimeError, match=r"opencv_contrib.*needs \['pillow'\]"):
+            ensure_wheels(PLATFORMS["linux-x64"], PINS, tmp_path)
