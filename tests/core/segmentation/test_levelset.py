@@ -93,3 +93,16 @@ class TestSegment:
             segment(clean_scene.image[..., 0], clean_scene.prior, name="cam3")
         with pytest.raises(ValueError, match="cam3.*plate"):
             segment(clean_scene.image, clean_scene.prior, plate=clean_scene.image[:10], name="cam3")
+
+    def test_prior_at_image_corner(self, clean_scene):
+        s = clean_scene
+        truth = np.roll(s.truth, (-200, -240), axis=(0, 1))     # blob cut by the top-left corner
+        img = np.roll(s.image, (-200, -240), axis=(0, 1))
+        prior = np.roll(s.prior, (-200, -240), axis=(0, 1))
+        r = segment(img, prior)
+        assert r.diagnostics.roi[:2] == (0, 0)
+        assert iou(r.mask, truth) >= 0.95
+
+    def test_prior_covering_the_image(self, clean_scene):
+        r = segment(clean_scene.image, np.ones((480, 640), bool))
+        assert r.mask.all() and r.diagnostics.converged
