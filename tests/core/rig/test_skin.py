@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.core.rig.armature import ArmatureData, Bone
+from drapecap.core.rig.armature import ArmatureData
 from drapecap.core.rig.errors import RigError
 from drapecap.core.rig.pose_bones import bone_locals
 from drapecap.core.rig.skin import SkinnedMesh, bones_outside_pelvis, joint_weights, subject_skin, unweighted_vertices
