@@ -41,9 +41,12 @@ def make_armature_object(name: str, bones, rolls=None, modes: dict[str, str] | N
     return obj
 
 
-def scheme_object(scheme: str, **kw) -> tuple[bpy.types.Object, dict[str, str]]:
+def scheme_object(scheme: str, scale: float = 1.0, **kw) -> tuple[bpy.types.Object, dict[str, str]]:
+    """A scheme's rig; with ``scale`` the object is scaled and its bones sized so the world rig is unchanged."""
     bones, expected = schemes.scheme_bones(scheme)
+    bones = [(n, p, np.asarray(h) / scale, np.asarray(t) / scale) for n, p, h, t in bones]
     obj = make_armature_object(f"{scheme}_rig", bones, **kw)
+    obj.scale = (scale, scale, scale)
     if scheme == "rigify":  # as in a generated Rigify rig, only DEF- bones deform
         for b in obj.data.bones:
             b.use_deform = b.name.startswith("DEF-")
@@ -138,8 +141,9 @@ MODES = {"pelvis": "QUATERNION", "thigh.L": "XYZ", "shin.L": "ZXY", "foot.L": "Q
 
 
 class TestWritePoseKeyframes:
-    def test_round_trip_at_frame_5(self, scene):
-        obj, _ = scheme_object("blender", modes=MODES)
+    @pytest.mark.parametrize("scale", [1.0, 0.01])
+    def test_round_trip_at_frame_5(self, scene, scale):
+        obj, _ = scheme_object("blender", scale=scale, modes=MODES)
         sub = build_subject_chain(read_armature(obj))
         x1, x5 = random_pose(sub, 1), random_pose(sub, 5)
         write_pose_keyframes(obj, bone_locals(sub, sub.chain.forward(x1)), 1)
@@ -246,7 +250,7 @@ class TestLoadSubject:
 class TestReadSkinnedMesh:
     @pytest.mark.parametrize("scheme", ["blender", "rigify", "mixamo", "unreal"])
     def test_core_skin_matches_blenders_deformed_mesh(self, scene, scheme):
-        obj, _ = scheme_object(scheme)
+        obj, _ = scheme_object(scheme, scale=0.01 if scheme == "mixamo" else 1.0)  # Mixamo FBX: centimetres
         if scheme == "unreal":
             obj.data.bones["root"].use_deform = False  # a weighted root would stay behind (bones_outside_pelvis)
         obj.location = (0.3, -0.2, 0.1)
