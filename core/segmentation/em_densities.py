@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from .params import LevelSetParams
-from .region_density import (colour_bin_indices, histogram_density, plate_density, robust_plate_sigma,
-                             to_colour_space)
+from .region_density import (colour_bin_indices, histogram_density, plate_density, plate_difference,
+                             robust_plate_sigma, to_colour_space)
 
 _SIGMA_SUBSAMPLE = 4  # every 4th background pixel enters the plate-noise median
 
@@ -31,8 +31,9 @@ class RegionDensities:
         self.params = params
         self.shape = rgb.shape[:2]
         self.idx = colour_bin_indices(to_colour_space(rgb, params.colour_space), params.bins).ravel()
-        self.rgb = rgb
         self.plate = plate
+        self._diff = plate_difference(rgb, plate) if plate is not None else None
+        self._d2 = np.einsum("hwc,hwc->hw", self._diff, self._diff).ravel() if plate is not None else None
         self.sigma: float | None = None
         self.share: float | None = params.plate_weight if plate is not None else None
         self._log_p1 = np.zeros(params.bins ** 3)
@@ -50,8 +51,8 @@ class RegionDensities:
             self._lr_bins = np.log(p1) - np.log(p2)
             return
         background = (w2 > 0.5).reshape(self.shape)
-        self.sigma = robust_plate_sigma(self.rgb, self.plate, background, p.plate_sigma_min, _SIGMA_SUBSAMPLE)
-        pp = plate_density(self.rgb, self.plate, self.sigma).ravel()
+        self.sigma = robust_plate_sigma(self._diff, background, p.plate_sigma_min, _SIGMA_SUBSAMPLE)
+        pp = plate_density(self._d2, self.sigma)
         if self._p_changed is None:
             self._p_changed = histogram_density(self.idx, w2, p.bins, p.hist_sigma, p.density_floor)
         share = float(self.share)

@@ -29,10 +29,10 @@ class LevelSetParams:
             level a prior boundary d px away pulls with λ·d nats.
         heaviside: "erf" (paper; narrow band) or "atan".
         epsilon: Heaviside width ε in px (1.5).
-        max_iterations: gradient-descent steps (100).
+        max_iterations: gradient-descent steps (80).
         em_every: re-estimate p1, p2 (and the plate noise level) every this many steps (10).
         reinit_every: reset Φ to a signed distance every this many steps (5).
-        cfl: largest change of Φ per step in working-grid px (0.5); the step size adapts to it.
+        cfl: largest change of Φ per step in working-grid px (1.0); the step size adapts to it.
         tolerance: stop when fewer than this fraction of ROI pixels changed region between two
             re-initialisations (0.0005), checked after ``min_iterations`` (10).
         margin, margin_fraction: ROI = prior bounding box grown by max(margin px, fraction·box size)
@@ -53,11 +53,11 @@ class LevelSetParams:
     shape_weight: float = 0.05
     heaviside: str = "erf"
     epsilon: float = 1.5
-    max_iterations: int = 100
+    max_iterations: int = 80
     min_iterations: int = 10
     em_every: int = 10
     reinit_every: int = 5
-    cfl: float = 0.5
+    cfl: float = 1.0
     tolerance: float = 0.0005
     margin: int = 24
     margin_fraction: float = 0.15

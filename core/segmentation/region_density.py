@@ -66,22 +66,25 @@ def smooth_histogram(hist: np.ndarray, sigma_bins: float) -> np.ndarray:
     return a.reshape(b, b, b).transpose(0, 2, 1)
 
 
-def robust_plate_sigma(image: np.ndarray, plate: np.ndarray, background: np.ndarray,
-                       sigma_min: float, subsample: int = 1) -> float:
-    """Per-channel noise level (colour units) of image − plate over ``background`` (H, W) bool pixels.
+def plate_difference(image: np.ndarray, plate: np.ndarray) -> np.ndarray:
+    """(H, W, 3) float32 image − plate of two (H, W, 3) uint8 RGB images (colour units)."""
+    return image.astype(np.float32) - plate.astype(np.float32)
 
-    1.4826 · median |difference| (MAD of a zero-mean residual) over every ``subsample``-th background
-    pixel, floored at ``sigma_min``.
+
+def robust_plate_sigma(difference: np.ndarray, background: np.ndarray, sigma_min: float,
+                       subsample: int = 1) -> float:
+    """Per-channel noise level (colour units) of an (H, W, 3) image − plate difference.
+
+    1.4826 · median |difference| (MAD of a zero-mean residual) over every ``subsample``-th pixel of the
+    (H, W) bool ``background``, floored at ``sigma_min``.
     """
     if not background.any():
         return float(sigma_min)
     sel = np.flatnonzero(background.ravel())[::subsample]
-    d = image.reshape(-1, 3)[sel].astype(np.float32) - plate.reshape(-1, 3)[sel].astype(np.float32)
+    d = difference.reshape(-1, 3)[sel]
     return float(max(1.4826 * np.median(np.abs(d)), sigma_min))
 
 
-def plate_density(image: np.ndarray, plate: np.ndarray, sigma: float) -> np.ndarray:
-    """(H, W) density per unit colour volume of each pixel under N(plate, σ² I₃) (unchanged background)."""
-    d = image.astype(np.float32) - plate.astype(np.float32)
-    d2 = np.einsum("hwc,hwc->hw", d, d)
-    return np.exp(-0.5 * d2 / (sigma * sigma)) / (2.0 * np.pi * sigma * sigma) ** 1.5
+def plate_density(squared_difference: np.ndarray, sigma: float) -> np.ndarray:
+    """Density per unit colour volume under N(plate, σ² I₃) of pixels with |image − plate|² (any shape)."""
+    return np.exp(-0.5 * squared_difference / (sigma * sigma)) / (2.0 * np.pi * sigma * sigma) ** 1.5

@@ -33,9 +33,14 @@ def validate_vertices(vertices: np.ndarray, what: str = "mesh") -> np.ndarray:
 
 
 def project_vertices(vertices: np.ndarray, camera: Camera) -> tuple[np.ndarray, np.ndarray]:
-    """(N, 3) world metres -> ((N, 2) distorted pixels, (N,) depth along the optical axis in metres)."""
+    """(N, 3) world metres -> ((N, 2) distorted pixels, (N,) depth along the optical axis in metres).
+
+    Pixels of vertices at depth 0 are inf / nan (no warning); callers drop those faces by depth.
+    """
     depth = camera.world_to_camera(vertices)[:, 2]
-    return camera.project(vertices, distort=True), depth
+    with np.errstate(divide="ignore", invalid="ignore"):
+        uv = camera.project(vertices, distort=True)
+    return uv, depth
 
 
 def faces_in_front(faces: np.ndarray, depth: np.ndarray, near: float) -> np.ndarray:

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from drapecap.core.segmentation.region_density import (colour_bin_indices, histogram_density, plate_density,
-                                                       robust_plate_sigma, smooth_histogram, to_colour_space)
+                                                       plate_difference, robust_plate_sigma, smooth_histogram,
+                                                       to_colour_space)
 
 
 class TestToColourSpace:
@@ -52,15 +53,21 @@ class TestRobustPlateSigma:
         plate = np.full((200, 200, 3), 100, np.uint8)
         img = np.clip(100 + rng.normal(0, 5, plate.shape), 0, 255).astype(np.uint8)
         img[:40] = 250                              # 20 % gross outliers
-        s = robust_plate_sigma(img, plate, np.ones((200, 200), bool), 1.0)
+        diff = plate_difference(img, plate)
+        s = robust_plate_sigma(diff, np.ones((200, 200), bool), 1.0)
         assert 4.5 < s < 7.0
-        assert robust_plate_sigma(img, plate, np.zeros((200, 200), bool), 2.0) == 2.0
+        assert robust_plate_sigma(diff, np.zeros((200, 200), bool), 2.0) == 2.0
+
+
+class TestPlateDifference:
+    def test_signed(self):
+        d = plate_difference(np.array([[[0, 10, 255]]], np.uint8), np.array([[[5, 5, 0]]], np.uint8))
+        np.testing.assert_array_equal(d[0, 0], [-5, 5, 255])
+        assert d.dtype == np.float32
 
 
 class TestPlateDensity:
     def test_gaussian_value(self):
-        plate = np.zeros((1, 2, 3), np.uint8)
-        img = np.array([[[0, 0, 0], [3, 0, 4]]], np.uint8)
-        d = plate_density(img, plate, 5.0)
+        d = plate_density(np.array([0.0, 25.0]), 5.0)
         peak = (2 * np.pi * 25) ** -1.5
-        np.testing.assert_allclose(d[0], [peak, peak * np.exp(-0.5)], rtol=1e-6)
+        np.testing.assert_allclose(d, [peak, peak * np.exp(-0.5)], rtol=1e-12)
