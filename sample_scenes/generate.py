@@ -1,0 +1,220 @@
+"""bpy: generate a complete synthetic ground-truth take folder (docs/take_format.md).
+
+Blender frames 1..P are the cloth's pre-roll (the subject blends from the rest pose into the first
+pose while the skirt settles); the take is frames P+1..P+N, and footage files carry those frame numbers.
+Everything is written into a temporary folder that is renamed to the target only when complete.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import bpy
+import cv2
+import numpy as np
+
+from ..core.angles import body_angles
+from ..core.calibration.export import export_pose2sim
+from ..core.camera import Camera
+from ..core.take import (CameraFootage, TakeManifest, TakeTruth, atomic_directory, dumps_manifest,
+                         write_angles_csv, write_skirt_vertices, write_text_atomic)
+from ..core.take.manifest import FRAME_FIELD, TAKE_FILE
+from ..operators.scene_cameras import create_camera_object
+from .animate import add_cloth, bake_cloth, keyframe_motion, simulate
+from .anthropometry import Anthropometry, SkirtSpec
+from .degrade import NOISES, corrupt_frames, degrade
+from .meshes import body_mesh, skirt_mesh
+from .motions import FPS, make_motion, with_preroll
+from .render import Renderer, make_views, remove_views
+from .rig import fit_ring, ring_cameras, subject_points
+from .stage import build_stage, footage_settings
+from .subject import ARMATURE_NAME, BODY_NAME, SKIRT_NAME, build_subject
+
+CALIBRATION_FILE = "calibration.toml"
+SUBJECT_FILE = "subject.blend"
+TRUTH_BLEND = "truth/truth.blend"
+ANGLES_FILE = "truth/angles.csv"
+SKIRT_FILE = "truth/skirt_vertices.npz"
+CAMERA_COLLECTION = "drapecap_cameras"
+
+
+@dataclass
+class TakeSettings:
+    """What to generate.
+
+    Attributes:
+        motion: "walk" | "dance" | "knee_up" | "knee_bend" | "bvh:PATH".
+        frames: take length at 60 fps (a BVH may give fewer).
+        size: (width, height) of the footage in pixels.
+        skirt: False for the no-skirt variant.
+        noise: None | "pixels" | "boxes" | "corrupt".
+        distortion: mild radial lens distortion on the footage (and in the calibration).
+        seed: seed of the degradations.
+        preroll: cloth settling frames before the take.
+        png_compression: 0-9 for the footage PNGs.
+    """
+
+    motion: str = "walk"
+    frames: int = 240
+    size: tuple[int, int] = (640, 480)
+    skirt: bool = True
+    noise: str | None = None
+    distortion: bool = False
+    seed: int = 0
+    preroll: int = 60
+    png_compression: int = 3
+    body: Anthropometry = field(default_factory=Anthropometry)
+    skirt_spec: SkirtSpec = field(default_factory=SkirtSpec)
+
+    def check(self) -> None:
+        """ValueError naming the bad setting."""
+        if self.frames < 1:
+            raise ValueError(f"frames must be >= 1, got {self.frames}")
+        w, h = self.size
+        if w < 16 or h < 16:
+            raise ValueError(f"size must be at least 16x16 pixels, got {w}x{h}")
+        if self.noise is not None and self.noise not in NOISES:
+            raise ValueError(f"unknown noise {self.noise!r}; choose one of {', '.join(NOISES)}")
+        if self.preroll < 0:
+            raise ValueError(f"preroll must be >= 0, got {self.preroll}")
+
+
+def _fit_cameras(settings: TakeSettings, motion) -> tuple[list[Camera], float]:
+    body = settings.body
+    bm = body_mesh(body)
+    names = sorted(bm.groups)
+    W = np.stack([bm.groups[n] for n in names], axis=1)
+    pts, bones = [bm.vertices[::2]], [np.asarray(names)[W.argmax(axis=1)][::2]]
+    if settings.skirt:
+        sk = skirt_mesh(settings.skirt_spec, body)
+        v = sk.vertices.copy()
+        v[:, :2] *= 1.35  # room for the skirt swinging out
+        pts.append(v)
+        bones.append(np.full(len(v), "pelvis"))
+    points = subject_points(motion, body, np.concatenate(pts), list(np.concatenate(bones)))
+    radius, target = fit_ring(points, settings.size, target_z=0.62 * body.hip_joint_height)
+    return ring_cameras(radius, settings.size, target, settings.distortion, center_xy=target[:2]), radius
+
+
+def _save_copy(path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True, compress=True)
+
+
+def generate_take(out: Path | str, settings: TakeSettings = TakeSettings(), overwrite: bool = False,
+                  progress: Callable[[str], None] = print) -> Path:
+    """Write a take folder at ``out`` (see module docstring); returns its path.
+
+    Raises ValueError (bad settings), motions.MotionError (unknown motion, unusable BVH) and
+    FileExistsError (``out`` exists and not ``overwrite``) before anything is written.
+    """
+    t_start = time.perf_counter()
+    settings.check()
+    out = Path(out)
+    if out.exists() and not overwrite:
+        raise FileExistsError(f"{out}: already exists (use overwrite to replace it)")
+    body = settings.body
+    motion = make_motion(settings.motion, settings.frames, body)
+    n, P = motion.n_frames, settings.preroll
+    if n < settings.frames:
+        progress(f"note: the motion has only {n} frames at {FPS:g} fps (asked for {settings.frames})")
+    full = with_preroll(motion, P, body)
+    first, last = P + 1, P + n
+    cameras, radius = _fit_cameras(settings, full)
+    progress(f"cameras: ring of radius {radius:.1f} m, {settings.size[0]}x{settings.size[1]}"
+             f"{' with distortion' if settings.distortion else ''}")
+    w, h = settings.size
+    with atomic_directory(out, overwrite=overwrite) as tmp:
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        scene = bpy.context.scene
+        subject = build_subject(body, settings.skirt_spec if settings.skirt else None, scene.collection)
+        _save_copy(tmp / SUBJECT_FILE)
+        scene.render.fps, scene.render.fps_base = int(FPS), 1.0
+        scene.frame_start, scene.frame_end = 1, last
+        keyframe_motion(subject.armature, full, 1)
+        if subject.skirt is not None:
+            add_cloth(subject.skirt, subject.body, 1, last)
+        stage = build_stage(scene, room_half=max(6.0, radius + 2.0))
+        footage_settings(scene)
+        cam_coll = bpy.data.collections.new(CAMERA_COLLECTION)
+        scene.collection.children.link(cam_coll)
+        for cam in cameras:
+            create_camera_object(cam, cam_coll, scene, source=CALIBRATION_FILE)
+        t_sim = time.perf_counter()
+        mats, verts = simulate(scene, subject.armature, subject.skirt, 1, last, first, progress)
+        if subject.skirt is not None:
+            bake_cloth(scene, subject.skirt)
+        progress(f"simulation: {time.perf_counter() - t_sim:.1f} s for {last} frames")
+        frames = np.arange(first, last + 1)
+        (tmp / "truth").mkdir()
+        write_angles_csv(tmp / ANGLES_FILE, frames, FPS, body_angles(mats))
+        if verts is not None:
+            faces = np.array([p.vertices[:] for p in subject.skirt.data.polygons], dtype=np.int32)
+            write_skirt_vertices(tmp / SKIRT_FILE, frames, verts, faces, settings.skirt_spec.rings,
+                                 settings.skirt_spec.columns)
+        scene.frame_set(first)
+        _save_copy(tmp / TRUTH_BLEND)
+
+        views = make_views(cameras, scene)
+        renderer = Renderer(scene)
+        png = [cv2.IMWRITE_PNG_COMPRESSION, int(settings.png_compression)]
+        try:
+            (tmp / "background").mkdir()
+            hidden = [o for o in (subject.body, subject.skirt) if o is not None]
+            for o in hidden:
+                o.hide_render = True
+            for view in views:
+                cv2.imwrite(str(tmp / "background" / f"{view.camera.name}.png"), renderer.render(view), png)
+            for o in hidden:
+                o.hide_render = False
+            corrupted = set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise == "corrupt" else set()
+            for view in views:
+                (tmp / "footage" / view.camera.name).mkdir(parents=True)
+            t_render = time.perf_counter()
+            for k, f in enumerate(frames):
+                scene.frame_set(int(f))
+                for i, view in enumerate(views):
+                    img = degrade(renderer.render(view), settings.noise, settings.seed, i, int(f), corrupted)
+                    path = tmp / "footage" / view.camera.name / f"{int(f):06d}.png"
+                    if not cv2.imwrite(str(path), img, png):
+                        raise OSError(f"{path}: could not write the footage image")
+                if k % 10 == 0 or k == n - 1:
+                    per = (time.perf_counter() - t_render) / (k + 1)
+                    progress(f"rendered frame {f} ({k + 1}/{n}), {per:.2f} s per 4-view frame, "
+                             f"{time.perf_counter() - t_start:.0f} s elapsed")
+        finally:
+            renderer.close()
+            remove_views(views)
+        export_pose2sim(cameras, tmp / CALIBRATION_FILE)
+        elapsed = time.perf_counter() - t_start
+        synthetic = {"generator": "drapecap.sample_scenes", "motion": settings.motion, "skirt": settings.skirt,
+                     "noise": settings.noise or "none", "distortion": settings.distortion, "seed": settings.seed,
+                     "preroll_frames": P, "camera_ring_radius_m": radius,
+                     "corrupt_frames": sorted(corrupted), "generation_seconds": round(elapsed, 1),
+                     "anthropometry": {k: float(v) for k, v in asdict(body).items()}}
+        if settings.skirt:
+            synthetic["skirt_spec"] = asdict(settings.skirt_spec)
+        manifest = TakeManifest(
+            name=out.name, fps=FPS, frame_start=first, frame_end=last, calibration=CALIBRATION_FILE,
+            subject=SUBJECT_FILE, armature=ARMATURE_NAME, body=BODY_NAME,
+            skirt=SKIRT_NAME if settings.skirt else "",
+            cameras={c.name: CameraFootage(footage=f"footage/{c.name}/{FRAME_FIELD}.png",
+                                           background=f"background/{c.name}.png") for c in cameras},
+            truth=TakeTruth(blend=TRUTH_BLEND, angles=ANGLES_FILE, skirt_vertices=SKIRT_FILE if settings.skirt else ""),
+            synthetic=synthetic)
+        write_text_atomic(tmp / TAKE_FILE, dumps_manifest(manifest))
+    progress(f"take written to {out} in {time.perf_counter() - t_start:.1f} s ({n} frames x {len(cameras)} cameras, "
+             f"{w}x{h})")
+    return out
+
+
+def generate_tiny_take(out: Path | str, motion: str = "dance", frames: int = 4, size: tuple[int, int] = (160, 120),
+                       skirt: bool = True, distortion: bool = True, noise: str | None = None, preroll: int = 24,
+                       overwrite: bool = True, progress: Callable[[str], None] = lambda _msg: None) -> Path:
+    """A take small enough for tests (a few seconds): by default 4 frames, 160x120, skirt, distortion."""
+    return generate_take(out, TakeSettings(motion=motion, frames=frames, size=size, skirt=skirt, noise=noise,
+                                           distortion=distortion, preroll=preroll), overwrite=overwrite,
+                         progress=progress)
