@@ -40,3 +40,24 @@ class TestSelectRim:
         np.testing.assert_allclose(r.contour_distance, [0.0, 0.6])
         np.testing.assert_array_equal(r.points, v[:2])
         assert len(select_rim(v, uv, np.ones(3, bool), t, [], 1.0)) == 0
+
+
+class TestOpenTubeRim:
+    def test_hem_and_side_generators(self, make_axis_camera):
+        from drapecap.core.silhouette.silhouette_renderer import render_silhouette
+        n, rings = 64, 13
+        t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        y = np.linspace(-0.3, 0.3, rings)
+        v = np.array([[0.3 * np.cos(a), yy, 0.3 * np.sin(a)] for yy in y for a in t])
+        f = []
+        for r in range(rings - 1):
+            for i in range(n):
+                a, b = r * n + i, r * n + (i + 1) % n
+                c, d = a + n, b + n
+                f += [(a, c, b), (b, c, d)]
+        s = render_silhouette(v, np.array(f), make_axis_camera(4.0))
+        ring = s.rim.vertex_ids // n
+        assert {0, rings - 1} <= set(ring.tolist())                     # hem vertices on the outline
+        sides = s.rim.vertex_ids[(ring > 0) & (ring < rings - 1)] % n
+        assert set(sides.tolist()) <= {0, n // 2, 1, n - 1, n // 2 - 1, n // 2 + 1}   # x = ±r generators
+        assert len(sides) >= 2 * (rings - 2)

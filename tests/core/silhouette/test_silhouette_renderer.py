@@ -80,3 +80,38 @@ class TestSilhouetteRenderer:
         s = rend.render(v, cam)
         print(f"\nsilhouette of {len(f)} triangles: {1e3 * (time.perf_counter() - t0):.1f} ms, {len(s.rim)} rim points")
         assert len(s.rim) > 0
+
+
+def tangent_circle_outline(center: np.ndarray, radius: float, cam, n: int = 2000) -> np.ndarray:
+    """(n, 2) projection of the sphere's contour generator (exact outline, distortion included)."""
+    o = cam.center
+    axis = center - o
+    dist = np.linalg.norm(axis)
+    axis /= dist
+    c = o + axis * dist * (1 - radius ** 2 / dist ** 2)
+    rho = radius * np.sqrt(1 - radius ** 2 / dist ** 2)
+    a = np.cross(axis, [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(axis, a)
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    pts = c + rho * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b)
+    return cam.project(pts)
+
+
+def shoelace(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+class TestRenderSilhouette:
+    @pytest.mark.parametrize("dist", [(), (-0.25, 0.08, 0.0, 0.0, 0.0)])
+    def test_off_axis_sphere_with_distortion(self, sphere_mesh, make_axis_camera, dist):
+        v, f = sphere_mesh
+        centre = np.array([0.9, -0.5, 0.5])
+        cam = make_axis_camera(4.0, dist)
+        s = render_silhouette(v + centre, f, cam)
+        outline = tangent_circle_outline(centre, 0.5, cam)
+        assert s.mask.sum() == pytest.approx(shoelace(outline), rel=0.01)
+        # rim points lie on the exact outline: distance to the densely sampled outline curve
+        d = np.min(np.linalg.norm(s.rim.uv[:, None, :] - outline[None], axis=2), axis=1)
+        assert len(s.rim) > 60 and d.max() < 0.5
