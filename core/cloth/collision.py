@@ -23,7 +23,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.spatial import cKDTree
 
-from .mesh_distance import check_mesh
+from .mesh_distance import check_mesh, orient_outward
 
 
 class Collider(Protocol):
@@ -57,8 +57,10 @@ class SurfaceSampler:
     Baerentzen & Aanaes 2005).  For a pose, samples = ``Ws @ V`` and normals = ``Wn @ face
     normals`` (sparse matrices), so a new pose costs two sparse products and a tree build.
 
+    Triangles are first given a consistent outward winding (``flipped_faces`` counts the flips).
+
     Attributes:
-        F: (M, 3) non-degenerate triangles; Ws: (S, N) sparse sample weights over vertices;
+        F: (M, 3) non-degenerate triangles, outward; Ws: (S, N) sparse sample weights over vertices;
         Wn: (S, M) sparse normal weights over faces; sample_vertex: (S,) nearest mesh vertex.
     """
 
@@ -66,6 +68,7 @@ class SurfaceSampler:
         V, F = check_mesh(V_rest, F, name)
         if not np.isfinite(spacing) or spacing <= 0:
             raise ValueError(f"{name}: spacing must be positive metres, got {spacing}")
+        F, self.flipped_faces = orient_outward(V, F)
         fn, area2 = _face_normals(V, F)
         F = F[area2 > 1e-14]
         if F.shape[0] == 0:

@@ -71,3 +71,55 @@ def exact_distance(points: np.ndarray, V: np.ndarray, F: np.ndarray, chunk: int 
         Q = closest_on_triangles(P, A[None], B[None], C[None])
         out[s:s + step] = np.sqrt(np.min(np.sum((P - Q) ** 2, -1), axis=1))
     return out
+
+
+def orient_outward(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, int]:
+    """Consistent, outward winding for every connected part of a triangle mesh.
+
+    Meshes assembled from separately modelled parts often have caps wound against their sides or
+    whole parts wound inward; the collision body's inside test needs outward normals.  Within a
+    part, winding is made consistent by a breadth-first walk over faces sharing an edge
+    (a neighbour traversing the shared edge in the same direction is flipped); a closed part is
+    then flipped if its signed volume is negative; an open part keeps the winding of the majority
+    of its faces.  Returns (M, 3) triangles and the number of faces flipped.
+    """
+    from scipy.sparse import coo_matrix  # noqa: PLC0415
+    from scipy.sparse.csgraph import breadth_first_order, connected_components  # noqa: PLC0415
+
+    m = F.shape[0]
+    D = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])  # (3M, 2) directed edges
+    face = np.tile(np.arange(m), 3)
+    und = np.sort(D, axis=1)
+    key = und[:, 0] * V.shape[0] + und[:, 1]
+    order = np.argsort(key, kind="stable")
+    k_sorted = key[order]
+    pair = np.nonzero(k_sorted[1:] == k_sorted[:-1])[0]  # consecutive entries sharing an edge
+    e1, e2 = order[pair], order[pair + 1]
+    f1, f2 = face[e1], face[e2]
+    same_direction = D[e1, 0] == D[e2, 0]  # both traverse the edge a -> b: inconsistent
+    G = coo_matrix((np.ones(len(f1)), (f1, f2)), shape=(m, m)).tocsr()
+    n_comp, label = connected_components(G, directed=False)
+    bad = {}
+    for a_, b_, s_ in zip(f1.tolist(), f2.tolist(), same_direction.tolist()):
+        bad[(a_, b_)] = bad[(b_, a_)] = s_
+    flip = np.zeros(m, dtype=bool)
+    for comp in range(n_comp):
+        start = int(np.argmax(label == comp))
+        walk, pred = breadth_first_order(G, start, directed=False, return_predecessors=True)
+        for f in walk[1:].tolist():
+            flip[f] = flip[pred[f]] ^ bad[(f, int(pred[f]))]
+    Fc = F.copy()
+    Fc[flip] = Fc[flip][:, [0, 2, 1]]
+    vol = np.einsum("ij,ij->i", V[Fc[:, 0]], np.cross(V[Fc[:, 1]], V[Fc[:, 2]])) / 6.0
+    comp_vol = np.bincount(label, vol, minlength=n_comp)
+    _, inv, uses = np.unique(key, return_inverse=True, return_counts=True)
+    open_face = np.zeros(m, dtype=bool)
+    open_face[face[uses[inv.reshape(-1)] == 1]] = True  # faces with a boundary edge
+    open_comp = np.bincount(label, open_face, minlength=n_comp) > 0
+    kept = np.bincount(label, ~flip, minlength=n_comp)
+    total = np.bincount(label, minlength=n_comp)
+    reverse = np.where(open_comp, kept < total / 2, comp_vol < 0)
+    flip ^= reverse[label]
+    out = F.copy()
+    out[flip] = out[flip][:, [0, 2, 1]]
+    return out, int(np.count_nonzero(flip))

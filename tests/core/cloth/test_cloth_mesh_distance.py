@@ -39,3 +39,30 @@ class TestCheckMesh:
             check_mesh(V, np.array([[0.0, 1, 2]]), "legs")
         with pytest.raises(ValueError, match="legs: vertices must be"):
             check_mesh(np.zeros((4, 2)), np.array([[0, 1, 2]]), "legs")
+
+
+class TestOrientOutward:
+    def test_fixes_an_inward_part_with_a_reversed_cap(self) -> None:
+        from drapecap.core.cloth.mesh_distance import orient_outward
+        from drapecap.core.cloth.primitives import cylinder_mesh
+
+        V, F = cylinder_mesh([0, 0, 0], [0, 0, 1], 0.1, rings=5, segments=12)
+        V2, F2 = cylinder_mesh([1, 0, 0], [1, 0, 1], 0.1, rings=5, segments=12)
+        bad = F[:, [0, 2, 1]].copy()  # part 1 wound inward ...
+        bad[-12:] = F[-12:]           # ... except its top cap
+        mesh_F = np.vstack([bad, F2 + len(V)])
+        out, flipped = orient_outward(np.vstack([V, V2]), mesh_F)
+        np.testing.assert_array_equal(out[: len(F)], F)  # back to the outward original
+        np.testing.assert_array_equal(out[len(F):], F2 + len(V))  # the good part untouched
+        assert flipped == len(F) - 12
+
+    def test_open_part_keeps_the_majority_winding(self) -> None:
+        from drapecap.core.cloth.mesh_distance import orient_outward
+        from drapecap.core.cloth.primitives import plane_mesh
+
+        V, F = plane_mesh([0, 0, 0], [0, 0, 1], 1.0, 5)
+        mixed = F.copy()
+        mixed[:3] = mixed[:3][:, [0, 2, 1]]
+        out, flipped = orient_outward(V, mixed)
+        np.testing.assert_array_equal(out, F)
+        assert flipped == 3
