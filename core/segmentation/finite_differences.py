@@ -28,30 +28,44 @@ def interior_indices(shape: tuple[int, int], rows: np.ndarray, cols: np.ndarray)
     return (rows + 1) * (shape[1] + 2) + cols + 1
 
 
-def gradient_at(P: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(∂x Φ, ∂y Φ) (n,) each, at flat padded indices ``idx`` (n,)."""
-    f = P.ravel()
-    s = P.shape[1]
-    return 0.5 * (f[idx + 1] - f[idx - 1]), 0.5 * (f[idx + s] - f[idx - s])
+def stencil(idx: np.ndarray, stride: int) -> np.ndarray:
+    """(9, n) flat padded indices of the 3x3 neighbourhoods of (n,) pixels ``idx``.
+
+    Row order: centre, +x, −x, +y, −y, (+y+x), (+y−x), (−y+x), (−y−x).
+    """
+    offsets = np.array([0, 1, -1, stride, -stride, stride + 1, stride - 1, -stride + 1, -stride - 1])
+    return idx[None, :] + offsets[:, None]
 
 
-def curvature_at(P: np.ndarray, idx: np.ndarray) -> np.ndarray:
-    """div(∇Φ/|∇Φ|) (n,) in 1/px at flat padded indices ``idx`` (n,), clipped to ±1/px.
+def gradient_from_values(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(∂x Φ, ∂y Φ) (n,) each from (9, n) stencil values (see ``stencil``)."""
+    return 0.5 * (v[1] - v[2]), 0.5 * (v[3] - v[4])
+
+
+def curvature_from_values(v: np.ndarray) -> np.ndarray:
+    """div(∇Φ/|∇Φ|) (n,) in 1/px from (9, n) stencil values, clipped to ±1/px.
 
     Negative on the boundary of a convex object with Φ > 0 inside (−1/r for a disc of radius r).
     """
-    f = P.ravel()
-    s = P.shape[1]
-    c = f[idx]
-    px, py = gradient_at(P, idx)
-    pxx = f[idx + 1] - 2.0 * c + f[idx - 1]
-    pyy = f[idx + s] - 2.0 * c + f[idx - s]
-    pxy = 0.25 * (f[idx + s + 1] - f[idx + s - 1] - f[idx - s + 1] + f[idx - s - 1])
+    px, py = gradient_from_values(v)
+    pxx = v[1] - 2.0 * v[0] + v[2]
+    pyy = v[3] - 2.0 * v[0] + v[4]
+    pxy = 0.25 * (v[5] - v[6] - v[7] + v[8])
     px2 = px * px
     py2 = py * py
     g2 = px2 + py2
     k = (pxx * py2 - 2.0 * px * py * pxy + pyy * px2) / (g2 * np.sqrt(g2) + 1e-8)
     return np.clip(k, -1.0, 1.0)
+
+
+def gradient_at(P: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(∂x Φ, ∂y Φ) (n,) each, at flat padded indices ``idx`` (n,)."""
+    return gradient_from_values(P.ravel()[stencil(idx, P.shape[1])])
+
+
+def curvature_at(P: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """div(∇Φ/|∇Φ|) (n,) in 1/px at flat padded indices ``idx`` (n,) (see ``curvature_from_values``)."""
+    return curvature_from_values(P.ravel()[stencil(idx, P.shape[1])])
 
 
 def curvature(phi: np.ndarray) -> np.ndarray:

@@ -6,9 +6,10 @@ Gradient descent of
 
 on a region of interest around the prior mask (the projected model of the current pose), Φ initialised
 to the prior's signed distance Φ_shape (tracking assumption), p1 / p2 re-estimated every few steps
-(``em_densities``). Narrow band: only pixels with |Φ| < 4ε + cfl·reinit_every (working px) are updated
-between two re-initialisations; with the erf Heaviside H' is < 3e-4 of its peak beyond 4ε, so this is
-the full-domain flow up to that factor (with "atan" the heavy tails are cut off the same way).
+(``em_densities``). Narrow band: only pixels with |Φ| < 3ε + min(cfl·reinit_every, 3) (working px) are
+updated between two re-initialisations; with the erf Heaviside H' is < 1.2 % of its peak beyond 3ε, so
+this is the full-domain flow up to that factor (with "atan" the heavy tails are cut off the same way);
+a front reaching the band edge waits there for the next re-initialisation.
 The explicit step is dt = min(cfl / max|∂tΦ|, 0.2 / (H'(0) ν), 1 / (H'(0) λ)) (CFL and the
 diffusion / relaxation stability limits).
 """
@@ -22,7 +23,7 @@ import cv2
 import numpy as np
 
 from .em_densities import RegionDensities
-from .finite_differences import curvature_at, interior_indices, pad_edge, refresh_padding
+from .finite_differences import curvature_from_values, interior_indices, pad_edge, refresh_padding, stencil
 from .heaviside import heaviside, heaviside_derivative
 from .params import LevelSetParams
 from .region_of_interest import mask_roi
@@ -98,7 +99,7 @@ def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
     lam = p.shape_weight / scale
     dh0 = float(heaviside_derivative(0.0, eps, p.heaviside))
     dt_cap = min(0.2 / (dh0 * nu) if nu > 0 else np.inf, 1.0 / (dh0 * lam) if lam > 0 else np.inf)
-    band_width = 4.0 * eps + p.cfl * p.reinit_every
+    band_width = 3.0 * eps + min(p.cfl * p.reinit_every, 3.0)
     shape_flat = phi_shape.ravel()
     P = pad_edge(phi_shape)
     flat_P = P.ravel()
@@ -110,6 +111,7 @@ def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
             rows, cols = np.nonzero(np.abs(P[1:-1, 1:-1]) < band_width)
             band_u = rows * phi_shape.shape[1] + cols
             band_p = interior_indices(phi_shape.shape, rows, cols)
+            band_st = stencil(band_p, P.shape[1])
             target = shape_flat[band_u]
             data = None
         if (it - 1) % p.em_every == 0 or data is None:
@@ -118,10 +120,11 @@ def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
                 w1[band_u] = heaviside(flat_P[band_p], eps, p.heaviside)
                 dens.update(w1)
             data = dens.log_ratio(band_u)
-        c = flat_P[band_p]
+        vals = flat_P[band_st]
+        c = vals[0]
         force = data + lam * (target - c)
         if nu > 0:
-            force += nu * curvature_at(P, band_p)
+            force += nu * curvature_from_values(vals)
         force *= heaviside_derivative(c, eps, p.heaviside)
         fmax = float(np.abs(force).max()) if force.size else 0.0
         if fmax < 1e-9:
