@@ -10,6 +10,7 @@ Run: ``.venv/bin/python bench/bench_cloth.py [--runs 20]``
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -42,7 +43,7 @@ def bench_draping(runs: int) -> None:
           f"body {V0.shape[0]} vertices, {F.shape[0]} triangles, {sampler.Ws.shape[0]} surface samples")
     print(f"once per body mesh: SurfaceSampler {sampler_ms:.2f} ms\n")
     head = (f"{'pose':24s} {'wind':>9s} {'build':>7s} {'drape':>7s} {'wind':>7s} {'recon':>7s} {'total':>7s}"
-            f" {'build+total':>11s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s} {'min sd':>7s}")
+            f" {'build+total':>11s} {'cpu':>6s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s} {'min sd':>7s}")
     print(head + "\n" + "-" * len(head))
     for name, pose in POSES.items():
         V, F, _, axes = legs_body(**pose)
@@ -50,19 +51,58 @@ def bench_draping(runs: int) -> None:
         for wind in (None, Wind(np.array([0.0, 1.0, 0.0]), 15.0)):
             times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
             r = drape_skirt(skirt, PELVIS, body, DrapeParams(), wind)
+            cpu = time.process_time()
             for _ in range(runs):
                 r = drape_skirt(skirt, PELVIS, body, DrapeParams(), wind)
                 for k in times:
                     times[k] += r.times[k] * 1e3 / runs
+            cpu_ms = (time.process_time() - cpu) * 1e3 / runs
             exact = np.minimum(*(capped_cylinder_sd(r.positions[1:].reshape(-1, 3), a[0], a[1], 0.08) for a in axes))
             label = "none" if wind is None else "front 15"
             print(f"{name:24s} {label:>9s} {build_ms:7.2f} {times['drape']:7.2f} {times['wind']:7.2f} "
-                  f"{times['reconstrain']:7.2f} {times['total']:7.2f} {build_ms + times['total']:11.2f} "
+                  f"{times['reconstrain']:7.2f} {times['total']:7.2f} {build_ms + times['total']:11.2f} {cpu_ms:6.2f} "
                   f"{r.iterations:5d} {r.lifted_columns:6d} {r.stretch_before:6.2f} -> {r.max_stretch:4.2f} "
                   f"{r.reconstrain_sweeps:6d} {exact.min() * 1e3:5.1f}mm")
-    print("\ntimes in ms (mean); build = CollisionBody.from_sampler for the pose; stretch = largest free edge /"
+    print("\ntimes in ms (mean wall clock; cpu = process CPU time of drape_skirt, less affected by other"
+          " jobs); build = CollisionBody.from_sampler for the pose; stretch = largest free edge /"
           " rest before -> after reconstraining (threshold 1.1); min sd = exact distance of the closest"
           " unpinned particle to the solid legs")
+
+
+def _triangulate(faces: list[tuple[int, ...]]) -> np.ndarray:
+    return np.array([(f[0], f[k], f[k + 1]) for f in faces for k in range(1, len(f) - 1)], dtype=np.int64)
+
+
+def bench_subject(runs: int) -> None:
+    """The synthetic subject's body and skirt meshes (sample_scenes.meshes, rest pose)."""
+    try:
+        from drapecap.sample_scenes.anthropometry import Anthropometry, SkirtSpec
+        from drapecap.sample_scenes.meshes import body_mesh, skirt_mesh
+    except ImportError as exc:  # another package of the project; optional here
+        print(f"\nsynthetic subject: skipped ({exc})")
+        return
+    from drapecap.core.cloth import skirt_from_mesh
+    from drapecap.core.cloth.mesh_distance import exact_distance
+
+    body, spec = Anthropometry(), SkirtSpec()
+    bm, sm = body_mesh(body), skirt_mesh(spec, body)
+    Vb, Fb = bm.vertices, _triangulate(bm.faces)
+    pelvis = np.eye(4)
+    pelvis[2, 3] = body.waist_height
+    grid_ms, grid = _mean_ms(lambda: skirt_from_mesh(sm.vertices, _triangulate(sm.faces), 20, 48, pelvis), runs)
+    sampler_ms, sampler = _mean_ms(lambda: SurfaceSampler(Vb, Fb, 0.02), max(1, runs // 4))
+    build_ms, cbody = _mean_ms(lambda: CollisionBody.from_sampler(sampler, Vb), runs)
+    total = 0.0
+    for _ in range(runs):
+        r = drape_skirt(grid, pelvis, cbody)
+        total += r.times["total"] * 1e3 / runs
+    d = exact_distance(r.positions[1:].reshape(-1, 3), Vb, Fb)
+    print(f"\nsynthetic subject (sample_scenes.meshes, rest pose): body {Vb.shape[0]} vertices, {Fb.shape[0]} "
+          f"triangles ({sampler.flipped_faces} re-wound outward), skirt mesh {sm.vertices.shape[0]} vertices")
+    print(f"  skirt_from_mesh 20 x 48 {grid_ms:.2f} ms; SurfaceSampler {sampler_ms:.2f} ms (once); "
+          f"pose build {build_ms:.2f} ms; drape_skirt {total:.2f} ms; build + drape {build_ms + total:.2f} ms")
+    print(f"  iterations {r.iterations}, lifted columns {r.lifted_columns}, stretch {r.stretch_before:.2f} -> "
+          f"{r.max_stretch:.2f}, closest particle {d.min() * 1e3:.1f} mm from the body mesh")
 
 
 def bench_collision(runs: int) -> None:
@@ -96,7 +136,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=20)
     args = ap.parse_args()
+    print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (2 cores, shared)\n")
     bench_draping(args.runs)
+    bench_subject(args.runs)
     bench_collision(args.runs)
 
 
