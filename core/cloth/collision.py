@@ -1,17 +1,28 @@
 """Collision body: a posed mesh wrapped in a distance query structure built once per pose.
 
-Choice (measured in bench/bench_cloth.py): a cKDTree over points sampled on the triangles at
-``spacing`` (barycentric lattice per face), each carrying its face's unit normal.  The signed
-distance of a point p with nearest sample s and normal n is
+Choice: a cKDTree over points sampled on the mesh at ``spacing`` (each vertex, edge and face
+interior once; see :class:`SurfaceSampler`), each carrying a unit normal (face normal inside a
+face, pseudo-normals on edges and vertices).  The signed distance of a point p whose nearest
+sample is s with normal n is
 
-    d = sign((p - s) . n) * max(|(p - s) . n|, |p - s| - spacing)
+    d = sign((p - s) . n) * max(|(p - s) . n|, |p - s| - spacing / 2)
 
 i.e. the distance to the sample's tangent plane near the surface (second-order accurate: error
-about lateral^2 / (2 radius of curvature)) and the distance to the sample minus the sampling
-radius far from it (convex edges, open boundaries).  Negative inside; the inside test uses the
-nearest sample's normal, so it is only valid within about one local thickness of the surface
-(deep inside a limb or near where two limbs touch it can be wrong).  A ``region`` (centre,
-radius) restricts the samples to the part of the body the cloth can reach.
+about lateral^2 / (2 radius of curvature)) and the distance to the sample minus half the
+sampling step farther away (convex edges, open boundaries).  Negative inside; the inside test
+uses the nearest sample's normal, so it is valid within about one local thickness of the
+surface (deep inside a limb, or inside a part hidden in another part, it can be wrong).
+
+Measured by bench/bench_cloth.py on the 2004-vertex legs body (two capped cylinders r = 8 cm),
+points within 5 cm of the surface, against the exact solid: at the default 2 cm spacing
+6832 samples, build per pose ~1.1 ms (from a :class:`SurfaceSampler` made once per mesh
+topology), query of 1000 points ~0.9 ms, error <= 0.4 mm on the smooth sides, up to 1 cm
+(p99 8.5 mm, about 1 in 400 signs wrong) within a few mm of the sharp cap rims.  1 cm spacing:
+31584 samples, build ~5 ms, query ~3 ms, rims <= 5 mm.  A posed body is smooth except at such
+rims, so 2 cm is the default.  Considered but not built (so not measured): per-bone capsules
+(fast, but a poor fit to hips and thighs) and a signed distance grid (fast queries, but by
+estimate ~10^5 nodes at 1 cm over the skirt's reach, i.e. a build far over the 20 ms budget
+with the same kind of queries).
 """
 
 from __future__ import annotations
