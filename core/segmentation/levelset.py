@@ -38,8 +38,9 @@ class SegmentationDiagnostics:
         roi: (x0, y0, x1, y1) half-open full-resolution pixel box processed, None for an empty prior.
         scale: working resolution / full resolution (1.0 = no downscaling).
         iterations: gradient-descent steps run.
-        converged: the region change fell below the tolerance before ``max_iterations``.
-        changed_fraction: fraction of ROI pixels that changed region over the last re-initialisation period.
+        converged: the front speed fell below the tolerance before ``max_iterations``.
+        front_speed: mean front motion over the last re-initialisation period, in working px per step
+            (pixels that changed region / (contour length · steps)).
         plate_sigma: robust plate noise σ (colour units, working grid), None without a plate.
         plate_share: EM weight w of the plate component in p2, None without a plate.
         time_ms: wall-clock time of the whole call.
@@ -49,7 +50,7 @@ class SegmentationDiagnostics:
     scale: float
     iterations: int
     converged: bool
-    changed_fraction: float
+    front_speed: float
     plate_sigma: float | None
     plate_share: float | None
     time_ms: float
@@ -93,7 +94,7 @@ def _working_grid(image: np.ndarray, plate: np.ndarray | None, shape_full: np.nd
 
 def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
             scale: float) -> tuple[np.ndarray, int, bool, float]:
-    """Run the narrow-band gradient descent; returns (Φ (h, w) working px, steps, converged, changed)."""
+    """Run the narrow-band gradient descent; returns (Φ (h, w) working px, steps, converged, front speed)."""
     eps = p.epsilon * scale          # full-resolution lengths on the working grid
     nu = p.nu * scale
     lam = p.shape_weight / scale
@@ -138,7 +139,8 @@ def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
             refresh_padding(P)
             band_u = None
             now = phi > 0
-            changed = float(np.count_nonzero(now != inside)) / now.size
+            length = np.count_nonzero(now[:, 1:] != now[:, :-1]) + np.count_nonzero(now[1:] != now[:-1])
+            changed = float(np.count_nonzero(now != inside)) / (max(length, 1) * p.reinit_every)
             inside = now
             if it >= p.min_iterations and changed < p.tolerance:
                 converged = True

@@ -33,10 +33,12 @@ class LevelSetParams:
         em_every: re-estimate p1, p2 (and the plate noise level) every this many steps (10).
         reinit_every: reset Φ to a signed distance every this many steps (5).
         cfl: largest change of Φ per step in working-grid px (1.0); the step size adapts to it.
-        tolerance: stop when fewer than this fraction of ROI pixels changed region between two
-            re-initialisations (0.0005), checked after ``min_iterations`` (10).
+        tolerance: stop when the front moved less than this many working px per step on average
+            over a re-initialisation period (pixels that changed region / (contour length · steps),
+            0.004), checked after ``min_iterations`` (10).
         margin, margin_fraction: ROI = prior bounding box grown by max(margin px, fraction·box size)
-            on each side (24 px, 0.15).
+            on each side (40 px, 0.15); the front cannot leave the ROI, so this is the capture range
+            for limbs that moved out of the prior.
         max_pixels: ROIs larger than this many pixels are downscaled to it (30000) with INTER_AREA.
         plate_weight: with a background plate, initial share w of the plate component in
             p2 = w·N(plate, σ²) + (1 − w)·p_changed (0.6; then re-estimated by EM).
@@ -58,8 +60,8 @@ class LevelSetParams:
     em_every: int = 10
     reinit_every: int = 5
     cfl: float = 1.0
-    tolerance: float = 0.0005
-    margin: int = 24
+    tolerance: float = 0.004
+    margin: int = 40
     margin_fraction: float = 0.15
     max_pixels: int = 30000
     plate_weight: float = 0.6

@@ -106,3 +106,15 @@ class TestSegment:
     def test_prior_covering_the_image(self, clean_scene):
         r = segment(clean_scene.image, np.ones((480, 640), bool))
         assert r.mask.all() and r.diagnostics.converged
+
+    def test_limb_outside_prior_is_captured(self, clean_scene):
+        s = clean_scene
+        arm = np.zeros((480, 640), np.uint8)
+        cv2.rectangle(arm, (380, 180), (420, 195), 1, -1)          # 30 px beyond the prior's torso
+        arm = arm.astype(bool) & ~s.truth
+        img = s.image.copy()
+        img[arm] = np.clip(img[arm].astype(float) - [120, 110, 100] + [150, 100, 85], 0, 255).astype(np.uint8)
+        r = segment(img, s.truth)
+        covered = np.count_nonzero(r.mask & arm) / np.count_nonzero(arm)
+        assert covered >= 0.85
+        assert r.diagnostics.front_speed < LevelSetParams().tolerance
