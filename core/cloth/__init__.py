@@ -18,7 +18,7 @@ from .grid import SkirtGrid, edge_lengths, grid_faces, skirt_from_measures
 from .joints import hanging_bones
 from .mesh_distance import exact_distance
 from .params import DrapeParams
-from .reconstrain import free_edge_stretch, reconstrain
+from .constraints import free_edge_stretch, reconstrain
 from .resample import skirt_from_mesh, tube_axis
 from .segments import find_segments, hanging_pivots
 from .skirt import DrapeResult, drape_skirt

@@ -13,7 +13,7 @@ from .drape import DrapeState, kinematic_step
 from .frame import check_transform, horizontal
 from .grid import SkirtGrid
 from .params import DrapeParams
-from .reconstrain import free_edge_stretch, reconstrain
+from .constraints import free_edge_stretch, reconstrain
 from .segments import hanging_pivots
 from .wind import Wind, apply_wind
 

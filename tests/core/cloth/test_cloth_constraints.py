@@ -1,4 +1,4 @@
-"""core/cloth/reconstrain.py: pulling stretched free edges back (paper Fig. 8)."""
+"""core/cloth/constraints.py: pulling stretched free edges back (paper Fig. 8)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drapecap.core.cloth.grid import edge_lengths, skirt_from_measures
-from drapecap.core.cloth.reconstrain import free_edge_stretch, reconstrain
+from drapecap.core.cloth.constraints import free_edge_stretch, reconstrain
 
 MAX_STRETCH = 1.1  # the pinned threshold: no free edge longer than 1.1 x rest afterwards
 
