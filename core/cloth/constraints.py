@@ -67,7 +67,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         collider, margin: if given, the particles moved are pushed out of the body to ``margin``
             every two sweeps, so that pulling cloth together never drags it through a limb (the
             caller pushes out once more at the end).
-        stall: stop when the worst violation has not dropped by 1 % over this many sweeps.
+        stall: stop when the summed excess stretch of the violated edges has not dropped by 1 %
+            over this many sweeps.
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
     """
@@ -93,7 +94,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     history: list[float] = []
     for sweeps in range(1, max_iterations + 1):
         changed = False
-        worst = 1.0
+        excess = 0.0
         if collider is not None and (sweeps - 1) % _PUSH_EVERY == 0:
             X0 = X.copy()
         for ia, ib, rest, wa, wb, movable, wsum in groups:
@@ -104,14 +105,14 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             if not bad.any():
                 continue
             changed = True
-            worst = max(worst, float(np.max(L[bad] / rest[bad])))
+            excess += float(np.sum(L[bad] / rest[bad] - max_stretch))
             f = np.where(bad, (L - target * rest) / (np.where(bad, L, 1.0) * wsum), 0.0)[..., None] * d
             A += wa * f
             B -= wb * f
         if not changed:
             return X, sweeps - 1
-        history.append(worst)
-        if len(history) > stall and worst > (1.0 - 1e-2) * history[-1 - stall]:
+        history.append(excess)
+        if len(history) > stall and excess > (1.0 - 1e-2) * history[-1 - stall]:
             break  # stalled: the remaining constraints are infeasible (or nearly so)
         if collider is not None and (sweeps % _PUSH_EVERY == 0 or sweeps == max_iterations):
             moved = np.any(X != X0, axis=-1)
