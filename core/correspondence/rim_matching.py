@@ -5,13 +5,16 @@ model -> image: each projected rim point is paired with the nearest point of the
 are neighbours, < 1.5 px apart: sub-pixel along the contour as well as across it).
 image -> model (symmetric, optional): each contour point is paired with the nearest projected rim
 point, so contour the model does not cover still pulls the model outwards and the model cannot shrink
-inside the silhouette.
+inside the silhouette. With contour normals the target is the foot of the rim point on the contour's
+tangent line through the contour point (point-to-line, so sparse rim points are not dragged along the
+contour) and the residual is the normal offset; without, the target is the contour point itself.
 
 Both give pairs (model vertex id, target pixel); the pose solver turns the target pixels into Plücker
 lines (``Camera.pixel_plucker``) and asks the vertex to lie on them. Weights: robust scale
 s = 1.4826 · median(model -> image distances) (at least ``scale_floor``), cutoff
 c = clip(tuning · s, min_cutoff, max_distance), Tukey biweight (default) or Huber, zero at and beyond c;
-image -> model weights use the same c times ``symmetric_weight``.
+image -> model weights use the same c times ``symmetric_weight`` on their residual, and are zero when
+the contour point is farther than c from its rim point.
 """
 
 from __future__ import annotations
@@ -65,7 +68,7 @@ class Correspondences:
         vertex_ids: (K,) int model vertex indices.
         model_uv: (K, 2) projected model points (px).
         target_uv: (K, 2) target contour pixels (distorted image coordinates).
-        distance: (K,) |target − model| in px.
+        distance: (K,) |target − model| in px (the residual the weight was computed from).
         weights: (K,) robust weights in [0, 1] (times symmetric_weight for image -> model pairs).
         camera: (K,) int camera index.
         direction: (K,) int8, 0 = model -> image, 1 = image -> model.
@@ -130,7 +133,8 @@ def nearest_on_contour(points: np.ndarray, contour: np.ndarray, tree: cKDTree | 
 
 
 def match_rim_to_contour(vertex_ids: np.ndarray, rim_uv: np.ndarray, contour: np.ndarray,
-                         camera_index: int = 0, params: MatchParams | None = None) -> Correspondences:
+                         camera_index: int = 0, params: MatchParams | None = None,
+                         contour_normals: np.ndarray | None = None) -> Correspondences:
     """Correspondences of one view between rim points and the segmented contour.
 
     Args:
@@ -139,6 +143,8 @@ def match_rim_to_contour(vertex_ids: np.ndarray, rim_uv: np.ndarray, contour: np
         contour: (P, 2) segmented contour points (px), e.g. ``level_set_contour(result.phi)``.
         camera_index: stored in every pair.
         params: ``MatchParams()`` by default.
+        contour_normals: optional (P, 2) unit normals of the contour points
+            (``level_set_contour_normals``) for point-to-line image -> model pairs.
     Returns:
         model -> image pairs first, then (if symmetric) image -> model pairs.
     """
@@ -146,6 +152,11 @@ def match_rim_to_contour(vertex_ids: np.ndarray, rim_uv: np.ndarray, contour: np
     vertex_ids = np.asarray(vertex_ids, np.int64).reshape(-1)
     rim_uv = np.asarray(rim_uv, float).reshape(-1, 2)
     contour = np.asarray(contour, float).reshape(-1, 2)
+    if contour_normals is not None:
+        contour_normals = np.asarray(contour_normals, float).reshape(-1, 2)
+        if contour_normals.shape != contour.shape:
+            raise ValueError(f"match_rim_to_contour (camera {camera_index}): {len(contour_normals)} contour "
+                             f"normals for {len(contour)} contour points")
     if vertex_ids.size != rim_uv.shape[0]:
         raise ValueError(f"match_rim_to_contour (camera {camera_index}): {vertex_ids.size} vertex ids for "
                          f"{rim_uv.shape[0]} rim points")
@@ -159,8 +170,13 @@ def match_rim_to_contour(vertex_ids: np.ndarray, rim_uv: np.ndarray, contour: np
     cam = np.full(d.size, camera_index, np.int64)
     parts = [Correspondences(vertex_ids, rim_uv, target, d, w, cam, np.zeros(d.size, np.int8))]
     if p.symmetric:
-        ds, j = cKDTree(rim_uv).query(contour)
-        ws = robust_weights(ds, p.robust, scale, cutoff) * p.symmetric_weight
-        parts.append(Correspondences(vertex_ids[j], rim_uv[j], contour.copy(), ds, ws,
-                                     np.full(ds.size, camera_index, np.int64), np.ones(ds.size, np.int8)))
+        gap, j = cKDTree(rim_uv).query(contour)
+        if contour_normals is None:
+            tgt, res = contour.copy(), gap
+        else:
+            off = np.einsum("ij,ij->i", contour - rim_uv[j], contour_normals)
+            tgt, res = rim_uv[j] + off[:, None] * contour_normals, np.abs(off)
+        ws = np.where(gap < cutoff, robust_weights(res, p.robust, scale, cutoff), 0.0) * p.symmetric_weight
+        parts.append(Correspondences(vertex_ids[j], rim_uv[j], tgt, res, ws,
+                                     np.full(gap.size, camera_index, np.int64), np.ones(gap.size, np.int8)))
     return Correspondences.concatenate(parts)

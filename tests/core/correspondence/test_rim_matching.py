@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from drapecap.core.correspondence.contour_points import mask_contour
+from drapecap.core.correspondence.contour_points import level_set_contour, level_set_contour_normals, mask_contour
+from drapecap.core.segmentation.signed_distance import signed_distance
 from drapecap.core.correspondence.rim_matching import (Correspondences, MatchParams, match_rim_to_contour,
                                                        nearest_on_contour)
 
@@ -78,6 +79,31 @@ class TestMatchRimToContour:
         np.testing.assert_allclose(back.distance[tip], np.linalg.norm(back.target_uv[tip] - back.model_uv[tip], axis=1))
         only_fwd = match_rim_to_contour(np.arange(len(rim)), rim, contour, params=MatchParams(symmetric=False))
         assert not (only_fwd.target_uv[:, 0] > 205).any()
+
+    def test_point_to_line_symmetric_pairs(self):
+        rim = square_outline_points(100, 80, 200, 180, step=4.0)      # sparse rim points
+        phi = signed_distance(square_mask(100, 80, 200, 180) | square_mask(200, 120, 210, 140)
+                              | square_mask(330, 200, 360, 230))
+        contour, normals = level_set_contour(phi), level_set_contour_normals(phi)
+        c = match_rim_to_contour(np.arange(len(rim)), rim, contour, contour_normals=normals)
+        back = c.subset(c.direction == 1)
+        step = back.target_uv - back.model_uv
+        # the target moves the rim point along the contour normal only
+        assert np.abs(step[:, 0] * normals[:, 1] - step[:, 1] * normals[:, 0]).max() < 1e-9
+        np.testing.assert_allclose(back.distance, np.linalg.norm(step, axis=1), atol=1e-12)
+        tip = (contour[:, 0] > 205) & (contour[:, 0] < 300)
+        end = np.isclose(contour[:, 0], 209.5) & (contour[:, 1] > 122) & (contour[:, 1] < 138)
+        assert end.sum() >= 10
+        np.testing.assert_allclose(step[end], np.tile([10.0, 0.0], (end.sum(), 1)), atol=1e-9)  # arm end
+        assert (back.weights[tip] > 0).all()
+        assert (back.weights[contour[:, 0] > 320] == 0).all()        # far blob: gated by the point gap
+        # along the model's own sides the residual is the normal offset: 0 despite sparse rim points
+        sides = np.isclose(contour[:, 0], 99.5) & (contour[:, 1] > 85) & (contour[:, 1] < 175)
+        assert np.abs(back.distance[sides]).max() < 1e-9 and (back.weights[sides] == 1.0).all()
+
+    def test_normals_count_mismatch(self):
+        with pytest.raises(ValueError, match="camera 1.*2 contour normals for 3"):
+            match_rim_to_contour(np.arange(1), np.zeros((1, 2)), np.ones((3, 2)), 1, contour_normals=np.ones((2, 2)))
 
     def test_vertex_ids_follow_pairs(self):
         rim = np.array([[10.0, 10.0], [50.0, 10.0]])
