@@ -10,12 +10,15 @@ import numpy as np
 from ..kinematics.twist import exp_so3
 from .collision import Collider
 from .drape import DrapeState, kinematic_step
-from .frame import check_transform, horizontal
+from .frame import check_transform, horizontal, transform_points
 from .grid import SkirtGrid
 from .params import DrapeParams
 from .constraints import free_edge_stretch, reconstrain
 from .segments import hanging_pivots
 from .wind import Wind, apply_wind
+
+
+_DIAG_BOUND = 0.1  # metres: cap of the min_signed_distance diagnostic query
 
 
 @dataclass
@@ -27,11 +30,14 @@ class DrapeResult:
         fixed: (R, C) fixed points (waistband and particles touching the body).
         pivot: (R, C) flat index (``i * C + j``) of the fixed particle each particle hangs from.
         faces: (2 (R-1) C, 3) triangles of the grid as a tube (indices into ``positions.reshape(-1, 3)``).
+        draped_local: (R, C, 3) pelvis-frame positions after the kinematic iterations, before wind,
+            reconstraining and push-out (a warm start for the next draping).
         iterations: draping iterations that moved something (<= params.iterations).
         lifted_columns: columns whose initial shape cut into the body and were swung outward first.
         stretch_before, max_stretch: largest free-edge length / rest before and after reconstraining.
         reconstrain_sweeps: constraint sweeps done.
-        min_signed_distance: smallest signed distance of the unpinned particles at the end, metres.
+        min_signed_distance: smallest signed distance of the unpinned particles at the end, metres
+            (capped at 0.1 m).
         wind_stopped: segments stopped by the body during the wind swing.
         times: seconds per stage ('drape', 'wind', 'reconstrain', 'total').
     """
@@ -40,6 +46,7 @@ class DrapeResult:
     fixed: np.ndarray
     pivot: np.ndarray
     faces: np.ndarray
+    draped_local: np.ndarray
     iterations: int
     lifted_columns: int
     stretch_before: float
@@ -81,7 +88,8 @@ def lift_columns(state: DrapeState, outward: np.ndarray, collider: Collider,
 
 
 def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
-                params: DrapeParams | None = None, wind: Wind | None = None) -> DrapeResult:
+                params: DrapeParams | None = None, wind: Wind | None = None,
+                start: np.ndarray | None = None) -> DrapeResult:
     """Drape ``skirt`` attached to the pelvis on the posed ``body``.
 
     Args:
@@ -89,12 +97,24 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
         pelvis_world: (4, 4) pelvis world transform.
         body: collision body of the posed body mesh (e.g. ``CollisionBody.build(V, F)``).
         params: draping settings; wind: optional wind applied after the draping iterations.
+        start: optional (R, C, 3) pelvis-frame positions to drape from instead of the rest shape,
+            e.g. ``previous.draped_local`` when re-draping after a small pose change (warm start:
+            far fewer iterations; the result then depends on the previous one).  Ring 0 is
+            always the skirt's waistband.
     """
     params = params or DrapeParams()
     T = check_transform(pelvis_world, f"{skirt.name}: pelvis_world")
     t0 = time.perf_counter()
-    P = skirt.place(T)
     R, C = skirt.shape
+    if start is None:
+        P = skirt.place(T)
+    else:
+        local = np.array(start, dtype=np.float64)
+        if local.shape != (R, C, 3) or not np.all(np.isfinite(local)):
+            raise ValueError(f"{skirt.name}: start must be finite ({R}, {C}, 3) pelvis-frame positions, "
+                             f"got shape {local.shape}")
+        local[0] = skirt.local[0]
+        P = transform_points(T, local)
     pinned = np.zeros((R, C), dtype=bool)
     pinned[0] = True
     sd = body.signed_distance(P.reshape(-1, 3)).reshape(R, C)
@@ -109,6 +129,7 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
         if not kinematic_step(state, body, params):
             break
     t1 = time.perf_counter()
+    draped_local = transform_points(np.linalg.inv(T), state.P)
     stopped = 0
     if wind is not None:
         stopped = apply_wind(state, body, wind.world_direction(T[:3, :3], params.up), wind.force_deg, params)
@@ -118,10 +139,10 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
     P, sweeps = settle(state, body, rv, rh, params)
     t3 = time.perf_counter()
     move = ~state.pinned
-    min_sd = float(body.signed_distance(P[move]).min())
+    min_sd = float(body.signed_distance(P[move], upper_bound=_DIAG_BOUND).min())
     after = free_edge_stretch(P, state.fixed, rv, rh)
     return DrapeResult(P, state.fixed.copy(), hanging_pivots(state.fixed, P), skirt.faces(),
-                       state.iterations, lifted, before, after, sweeps, min_sd, stopped,
+                       draped_local, state.iterations, lifted, before, after, sweeps, min_sd, stopped,
                        {"drape": t1 - t0, "wind": t2 - t1, "reconstrain": t3 - t2, "total": t3 - t0})
 
 

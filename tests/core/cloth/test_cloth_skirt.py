@@ -68,3 +68,30 @@ class TestReconstrainInDrape:
         r = drape_skirt(skirt, legs.pelvis, legs.body, params, Wind(np.array([0, 1.0, 0]), 20.0))
         assert r.stretch_before > 2.0  # the wind swings free columns away from blocked ones
         assert r.max_stretch <= 1.1 + 1e-9
+
+
+class TestWarmStart:
+    def test_redrape_after_a_small_pose_change(self, skirt) -> None:
+        from drapecap.core.cloth.collision import CollisionBody
+        from drapecap.core.cloth.primitives import capped_cylinder_sd, legs_body
+
+        T = np.eye(4)
+        T[2, 3] = 0.9
+        VA, F, _, _ = legs_body(hip_flexion_deg=(60.0, 0.0))
+        VB, _, _, axes = legs_body(hip_flexion_deg=(62.0, 0.0))
+        previous = drape_skirt(skirt, T, CollisionBody.build(VA, F))
+        body = CollisionBody.build(VB, F)
+        cold = drape_skirt(skirt, T, body)
+        warm = drape_skirt(skirt, T, body, start=previous.draped_local)
+        assert warm.iterations < cold.iterations
+        gap = np.linalg.norm(warm.positions - cold.positions, axis=-1)
+        assert gap.mean() < 0.005  # same drape within a few mm on average
+        sd = np.minimum(*(capped_cylinder_sd(warm.positions[1:].reshape(-1, 3), a[0], a[1], 0.08) for a in axes))
+        assert sd.min() >= -TOLERANCE
+
+    def test_start_shape_is_checked(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("standing")
+        import pytest
+
+        with pytest.raises(ValueError, match="skirt: start must be"):
+            drape_skirt(skirt, legs.pelvis, legs.body, start=np.zeros((3, 3, 3)))
