@@ -105,7 +105,7 @@ def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
     P = pad_edge(phi_shape)
     flat_P = P.ravel()
     inside = phi_shape > 0
-    converged, changed, it = False, 0.0, 0
+    converged, speed, it = False, 0.0, 0
     band_u = band_p = data = target = None
     for it in range(1, p.max_iterations + 1):
         if band_u is None:           # (re)build the band after a re-initialisation
@@ -140,12 +140,12 @@ def _evolve(phi_shape: np.ndarray, dens: RegionDensities, p: LevelSetParams,
             band_u = None
             now = phi > 0
             length = np.count_nonzero(now[:, 1:] != now[:, :-1]) + np.count_nonzero(now[1:] != now[:-1])
-            changed = float(np.count_nonzero(now != inside)) / (max(length, 1) * p.reinit_every)
+            speed = float(np.count_nonzero(now != inside)) / (max(length, 1) * p.reinit_every)
             inside = now
-            if it >= p.min_iterations and changed < p.tolerance:
+            if it >= p.min_iterations and speed < p.tolerance:
                 converged = True
                 break
-    return P[1:-1, 1:-1].copy(), it, converged, changed
+    return P[1:-1, 1:-1].copy(), it, converged, speed
 
 
 def segment(image: np.ndarray, prior_mask: np.ndarray, params: LevelSetParams | None = None,
@@ -177,11 +177,11 @@ def segment(image: np.ndarray, prior_mask: np.ndarray, params: LevelSetParams | 
     crop, crop_plate, phi_shape, scale = _working_grid(
         image[y0:y1, x0:x1], plate[y0:y1, x0:x1] if plate is not None else None, shape_full, p.max_pixels, p.median_filter)
     dens = RegionDensities(crop, crop_plate, p)
-    phi, steps, converged, changed = _evolve(phi_shape, dens, p, scale)
+    phi, steps, converged, speed = _evolve(phi_shape, dens, p, scale)
     if scale < 1.0:
         phi = cv2.resize(phi, (x1 - x0, y1 - y0), interpolation=cv2.INTER_LINEAR) / scale
     phi_full = np.full((h_img, w_img), fill, np.float32)
     phi_full[y0:y1, x0:x1] = phi
-    diag = SegmentationDiagnostics(roi, scale, steps, converged, changed, dens.sigma, dens.share,
+    diag = SegmentationDiagnostics(roi, scale, steps, converged, speed, dens.sigma, dens.share,
                                    1e3 * (time.perf_counter() - t0))
     return SegmentationResult(phi_full > 0, phi_full, diag)
