@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.core.cloth.mesh_distance import check_mesh, closest_on_triangles, exact_distance
+from drapecap.core.cloth.mesh_distance import check_mesh, closest_on_triangles, exact_distance, orient_outward
+from drapecap.core.cloth.primitives import cylinder_mesh, plane_mesh
 
 A, B, C = np.array([0.0, 0, 0]), np.array([1.0, 0, 0]), np.array([0.0, 1, 0])
 
@@ -43,9 +44,6 @@ class TestCheckMesh:
 
 class TestOrientOutward:
     def test_fixes_an_inward_part_with_a_reversed_cap(self) -> None:
-        from drapecap.core.cloth.mesh_distance import orient_outward
-        from drapecap.core.cloth.primitives import cylinder_mesh
-
         V, F = cylinder_mesh([0, 0, 0], [0, 0, 1], 0.1, rings=5, segments=12)
         V2, F2 = cylinder_mesh([1, 0, 0], [1, 0, 1], 0.1, rings=5, segments=12)
         bad = F[:, [0, 2, 1]].copy()  # part 1 wound inward ...
@@ -57,9 +55,6 @@ class TestOrientOutward:
         assert flipped == len(F) - 12
 
     def test_open_part_keeps_the_majority_winding(self) -> None:
-        from drapecap.core.cloth.mesh_distance import orient_outward
-        from drapecap.core.cloth.primitives import plane_mesh
-
         V, F = plane_mesh([0, 0, 0], [0, 0, 1], 1.0, 5)
         mixed = F.copy()
         mixed[:3] = mixed[:3][:, [0, 2, 1]]

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
+from drapecap.core.cloth.collision import CollisionBody
 from drapecap.core.cloth.frame import transform_points
 from drapecap.core.cloth.grid import edge_lengths
 from drapecap.core.cloth.params import DrapeParams
+from drapecap.core.cloth.primitives import capped_cylinder_sd, legs_body
 from drapecap.core.cloth.skirt import drape_skirt
 from drapecap.core.cloth.wind import Wind
 
@@ -72,9 +75,6 @@ class TestReconstrainInDrape:
 
 class TestWarmStart:
     def test_redrape_after_a_small_pose_change(self, skirt) -> None:
-        from drapecap.core.cloth.collision import CollisionBody
-        from drapecap.core.cloth.primitives import capped_cylinder_sd, legs_body
-
         T = np.eye(4)
         T[2, 3] = 0.9
         VA, F, _, _ = legs_body(hip_flexion_deg=(60.0, 0.0))
@@ -91,7 +91,5 @@ class TestWarmStart:
 
     def test_start_shape_is_checked(self, skirt, legs_in_pose) -> None:
         legs = legs_in_pose("standing")
-        import pytest
-
         with pytest.raises(ValueError, match="skirt: start must be"):
             drape_skirt(skirt, legs.pelvis, legs.body, start=np.zeros((3, 3, 3)))
