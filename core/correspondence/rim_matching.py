@@ -14,7 +14,9 @@ lines (``Camera.pixel_plucker``) and asks the vertex to lie on them. Weights: ro
 s = 1.4826 · median(model -> image distances) (at least ``scale_floor``), cutoff
 c = clip(tuning · s, min_cutoff, max_distance), Tukey biweight (default) or Huber, zero at and beyond c;
 image -> model weights use the same c times ``symmetric_weight`` on their residual, and are zero when
-the contour point is farther than c from its rim point.
+the contour point is farther than c from its rim point; with ``balance_directions`` they are also
+scaled by K_rim / P_contour so both directions carry the same total weight (a contour has several
+times more points than a rim).
 """
 
 from __future__ import annotations
@@ -40,6 +42,8 @@ class MatchParams:
         max_distance: px, hard gate (50): farther pairs get weight 0.
         symmetric: also build image -> model pairs (True).
         symmetric_weight: factor on image -> model weights (1.0).
+        balance_directions: scale image -> model weights by (number of rim points) / (number of
+            contour points) (True).
     """
 
     robust: str = "tukey"
@@ -49,6 +53,7 @@ class MatchParams:
     max_distance: float = 50.0
     symmetric: bool = True
     symmetric_weight: float = 1.0
+    balance_directions: bool = True
 
     def __post_init__(self) -> None:
         if self.robust not in ROBUST_KINDS:
@@ -176,7 +181,8 @@ def match_rim_to_contour(vertex_ids: np.ndarray, rim_uv: np.ndarray, contour: np
         else:
             off = np.einsum("ij,ij->i", contour - rim_uv[j], contour_normals)
             tgt, res = rim_uv[j] + off[:, None] * contour_normals, np.abs(off)
-        ws = np.where(gap < cutoff, robust_weights(res, p.robust, scale, cutoff), 0.0) * p.symmetric_weight
+        factor = p.symmetric_weight * (min(1.0, len(rim_uv) / len(contour)) if p.balance_directions else 1.0)
+        ws = np.where(gap < cutoff, robust_weights(res, p.robust, scale, cutoff), 0.0) * factor
         parts.append(Correspondences(vertex_ids[j], rim_uv[j], tgt, res, ws,
                                      np.full(gap.size, camera_index, np.int64), np.ones(gap.size, np.int8)))
     return Correspondences.concatenate(parts)

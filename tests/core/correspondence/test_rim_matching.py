@@ -52,7 +52,7 @@ class TestMatchRimToContour:
         rim = square_outline_points(100, 80, 200, 180)
         target = square_mask(101, 81, 201, 181) | square_mask(330, 200, 360, 230)   # blob ≥ 120 px away
         contour = mask_contour(target)
-        c = match_rim_to_contour(np.arange(len(rim)), rim, contour)
+        c = match_rim_to_contour(np.arange(len(rim)), rim, contour, params=MatchParams(balance_directions=False))
         back = c.subset(c.direction == 1)
         in_blob = back.target_uv[:, 0] > 320
         assert in_blob.sum() == 120
@@ -85,7 +85,8 @@ class TestMatchRimToContour:
         phi = signed_distance(square_mask(100, 80, 200, 180) | square_mask(200, 120, 210, 140)
                               | square_mask(330, 200, 360, 230))
         contour, normals = level_set_contour(phi), level_set_contour_normals(phi)
-        c = match_rim_to_contour(np.arange(len(rim)), rim, contour, contour_normals=normals)
+        c = match_rim_to_contour(np.arange(len(rim)), rim, contour, contour_normals=normals,
+                                 params=MatchParams(balance_directions=False))
         back = c.subset(c.direction == 1)
         step = back.target_uv - back.model_uv
         # the target moves the rim point along the contour normal only
@@ -100,6 +101,16 @@ class TestMatchRimToContour:
         # along the model's own sides the residual is the normal offset: 0 despite sparse rim points
         sides = np.isclose(contour[:, 0], 99.5) & (contour[:, 1] > 85) & (contour[:, 1] < 175)
         assert np.abs(back.distance[sides]).max() < 1e-9 and (back.weights[sides] == 1.0).all()
+
+    def test_directions_balanced(self):
+        rim = square_outline_points(100, 80, 200, 180, step=4.0)
+        contour = mask_contour(square_mask(101, 80, 201, 180))
+        a = match_rim_to_contour(np.arange(len(rim)), rim, contour)
+        b = match_rim_to_contour(np.arange(len(rim)), rim, contour, params=MatchParams(balance_directions=False))
+        wa, wb = a.weights[a.direction == 1], b.weights[b.direction == 1]
+        assert len(contour) > 3 * len(rim)
+        np.testing.assert_allclose(wa, wb * len(rim) / len(contour))
+        np.testing.assert_array_equal(a.weights[a.direction == 0], b.weights[b.direction == 0])
 
     def test_normals_count_mismatch(self):
         with pytest.raises(ValueError, match="camera 1.*2 contour normals for 3"):
