@@ -1,0 +1,38 @@
+"""The tracked subject: a kinematic chain with a skinned, triangulated body surface."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..kinematics.chain import ChainPose, KinematicChain
+from ..kinematics.skinning import Skin
+
+
+@dataclass
+class BodyModel:
+    """What the tracker poses and projects.
+
+    Attributes:
+        skin: the body's vertices bound to ``skin.chain`` (rest positions, world metres).
+        faces: (M, 3) triangles over the skin's vertices.
+        bone_of_joint: chain joint name -> the armature bone it drives (for baking).
+    """
+
+    skin: Skin
+    faces: np.ndarray
+    bone_of_joint: dict[str, str]
+
+    @property
+    def chain(self) -> KinematicChain:
+        return self.skin.chain
+
+    def posed(self, x: np.ndarray) -> tuple[ChainPose, np.ndarray]:
+        """Forward kinematics of pose ``x`` and the (N, 3) posed vertices, metres."""
+        fk = self.chain.forward(x)
+        return fk, self.skin.pose_points(fk)
+
+    def rest_centroid(self) -> np.ndarray:
+        """(3,) centroid of the rest vertices, metres."""
+        return self.skin.rest_vertices.mean(axis=0)

@@ -1,0 +1,53 @@
+"""Tracker settings with documented defaults."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..pose.solver import SolverOptions
+from ..segmentation.params import LevelSetParams
+
+
+@dataclass
+class TrackerSettings:
+    """How hard the tracker works per frame.
+
+    Attributes:
+        outer_iterations: segmentation <-> pose alternations per frame (paper Fig. 11 loop).
+        icp_iterations: rim/contour correspondence rounds per alternation (§2.4).
+        solver: options of each pose solve (a few linearisations per ICP round suffice).
+        segmentation: level-set parameters (§2.2).
+        segment: run the level-set segmentation (False: use the background-plate difference only).
+        max_points_per_view: rim points kept per camera and round (uniformly subsampled).
+        symmetric: also match contour points to the nearest model rim point (stops shrinking).
+        prior_angle_weight, prior_root_weight: temporal prior weights pulling unobservable directions
+            towards the prediction, in px^2 per rad^2 (angles, root rotation) and px^2 per m^2 (root
+            translation): the solver's residuals are reprojection distances in pixels.
+        velocity_prediction: predict each frame from the last two (constant velocity) rather than the last.
+        samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
+        sample_spread_deg, sample_spread_m: spreads of those samples.
+        headings: initial headings tried on the first frame, degrees.
+        initial_samples, initial_spread_deg: joint samples around the best heading on the first frame.
+        lost_iou: a view is counted as lost below this IoU (reported, not fatal).
+        seed: seed of the sampling (same seed, same result).
+    """
+
+    outer_iterations: int = 2
+    icp_iterations: int = 10
+    solver: SolverOptions = field(default_factory=lambda: SolverOptions(max_iterations=4, normalise="pixels"))
+    segmentation: LevelSetParams = field(default_factory=LevelSetParams)
+    segment: bool = True
+    max_points_per_view: int = 400
+    symmetric: bool = True
+    prior_angle_weight: float = 10.0
+    prior_root_weight: float = 10.0
+    velocity_prediction: bool = True
+    samples: int = 6
+    resample_error: float = 0.25
+    sample_spread_deg: float = 8.0
+    sample_spread_m: float = 0.03
+    headings: tuple[float, ...] = tuple(range(0, 360, 30))
+    initial_samples: int = 12
+    initial_spread_deg: float = 30.0
+    lost_iou: float = 0.6
+    seed: int = 0

@@ -1,0 +1,98 @@
+"""The tracker as a generator: one :class:`FrameResult` per frame, in order.
+
+The caller reads the footage (``read_images(frame) -> list of (H, W, 3) uint8 RGB or None per camera``)
+and consumes results as they come (bakes keyframes, writes files), so stopping the generator early
+loses nothing already yielded.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Callable, Iterator, Sequence
+
+import numpy as np
+
+from ..camera import Camera
+from ..pose.sampling import best_of_samples
+from .frame import StageTimer, fit_to_targets, silhouette_ious, track_frame
+from .initialise import heading_candidates, silhouette_centre
+from .model import BodyModel
+from .result import FrameResult
+from .settings import TrackerSettings
+from . import views
+
+
+class TrackingError(RuntimeError):
+    """The tracker cannot start (e.g. the subject is not visible in enough cameras)."""
+
+
+def predict(model: BodyModel, history: Sequence[np.ndarray], settings: TrackerSettings) -> np.ndarray:
+    """(P,) predicted pose from the last poses (constant velocity when enabled), clamped to the limits."""
+    chain = model.chain
+    if len(history) >= 2 and settings.velocity_prediction:
+        delta = chain.local(history[-2], history[-1])
+        return chain.clamp(chain.retract(history[-1], delta))
+    return history[-1].copy()
+
+
+def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
+                 plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
+                 timer: StageTimer) -> np.ndarray:
+    """First-frame pose: rest pose at the silhouettes' centre, best of several headings."""
+    masks = [views.foreground_mask(img, plates[i] if plates is not None else None)
+             if img is not None else None for i, img in enumerate(images)]
+    usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
+    if len(usable) < 2:
+        raise TrackingError(f"the subject is visible in {len(usable)} camera(s) on the first frame; "
+                            "at least two (with background plates, or a start pose) are needed")
+    centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
+    targets = [views.target_from_mask(m) if m is not None else None for m in masks]
+    def solve(x):
+        return fit_to_targets(model, cameras, targets, x, None, settings, timer)[0]
+
+    def error(x):
+        return 1.0 - float(np.nanmean(silhouette_ious(model, cameras, targets, x, timer)))
+
+    fits = [solve(x) for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)]
+    best = min(fits, key=error)
+    # the rest pose's straight legs are far from most first frames: sample the joints widely around the best
+    spreads = np.full(model.chain.layout.size, np.deg2rad(settings.initial_spread_deg))
+    spreads[:6] = 0.0
+    return best_of_samples(model.chain, best, solve, error, spreads, settings.initial_samples,
+                           seed=settings.seed).best
+
+
+def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[int], Sequence[np.ndarray | None]],
+          frames: Sequence[int], settings: TrackerSettings | None = None,
+          plates: Sequence[np.ndarray | None] | None = None, start_pose: np.ndarray | None = None
+          ) -> Iterator[FrameResult]:
+    """Track ``frames`` in order, yielding each frame's result as soon as it is known.
+
+    Args:
+        model: the subject (chain, skin, faces).
+        cameras: the calibrated cameras, in the order ``read_images`` returns images.
+        read_images: frame number -> one image (or None when missing) per camera.
+        frames: frame numbers to track, consecutive.
+        plates: one clean background plate (or None) per camera.
+        start_pose: (P,) pose of the first frame's prediction; found automatically when None.
+    """
+    settings = settings or TrackerSettings()
+    history: list[np.ndarray] = []
+    for frame in frames:
+        timer = StageTimer()
+        with timer("read"):
+            images = list(read_images(frame))
+        if len(images) != len(cameras):
+            raise TrackingError(f"frame {frame}: {len(images)} images for {len(cameras)} cameras")
+        if not history:
+            x_pred = start_pose.copy() if start_pose is not None else initial_pose(
+                model, cameras, images, plates, settings, timer)
+            # a start pose is only a rough guess: no pull towards it, and more time to converge
+            frame_settings = replace(settings, prior_angle_weight=0.0, prior_root_weight=0.0,
+                                     icp_iterations=3 * settings.icp_iterations)
+        else:
+            x_pred = predict(model, history, settings)
+            frame_settings = settings
+        result = track_frame(model, cameras, images, plates, frame, x_pred, frame_settings, timer)
+        history = (history + [result.pose])[-2:]
+        yield result

@@ -1,0 +1,219 @@
+"""Per-camera observations for the tracker: model masks and rims, segmentation targets, matching.
+
+The tracker's single doorway to the segmentation / silhouette / correspondence modules, so that the
+frame loop reads as the paper's algorithm.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..camera import Camera
+from ..segmentation import segment
+
+
+@dataclass
+class ViewTarget:
+    """A segmented view, prepared for matching.
+
+    Attributes:
+        mask: (H, W) bool segmented subject.
+        sdf: (H, W) float32 signed distance to the mask's edge, px (negative inside); the edge lies
+            half-way between inside and outside pixel centres, so bilinear samples are sub-pixel.
+        normal: (H, W, 2) float32 unit outward normal (the gradient of ``sdf``).
+        contour: (K, 2) points on the edge (boundary pixel centres moved onto the zero level), (u, v) px.
+        contour_normals: (K, 2) their outward normals.
+    """
+
+    mask: np.ndarray
+    sdf: np.ndarray
+    normal: np.ndarray
+    contour: np.ndarray
+    contour_normals: np.ndarray
+
+    def sample(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bilinear ``sdf`` (N,) and unit ``normal`` (N, 2) at pixels (N, 2) (clamped to the image)."""
+        h, w = self.mask.shape
+        u = np.clip(uv[:, 0], 0, w - 1.000001)
+        v = np.clip(uv[:, 1], 0, h - 1.000001)
+        u0, v0 = np.floor(u).astype(int), np.floor(v).astype(int)
+        fu, fv = (u - u0)[:, None], (v - v0)[:, None]
+
+        def lerp(a):
+            a = a.reshape(h, w, -1)
+            return ((a[v0, u0] * (1 - fu) + a[v0, u0 + 1] * fu) * (1 - fv)
+                    + (a[v0 + 1, u0] * (1 - fu) + a[v0 + 1, u0 + 1] * fu) * fv)
+
+        d = lerp(self.sdf)[:, 0]
+        n = lerp(self.normal)
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-9)
+        return d, n
+
+
+def target_from_mask(mask: np.ndarray) -> ViewTarget:
+    """Prepare a segmentation mask for matching: signed distance, normals and edge points."""
+    mask = np.asarray(mask, bool)
+    m8 = mask.astype(np.uint8)
+    d_out = cv2.distanceTransform(1 - m8, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)  # outside: to inside centres
+    d_in = cv2.distanceTransform(m8, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)  # inside: to outside centres
+    sdf = np.where(mask, 0.5 - d_in, d_out - 0.5).astype(np.float32)
+    gu = cv2.Sobel(sdf, cv2.CV_32F, 1, 0, ksize=3)
+    gv = cv2.Sobel(sdf, cv2.CV_32F, 0, 1, ksize=3)
+    g = np.stack([gu, gv], axis=2)
+    normal = (g / np.maximum(np.linalg.norm(g, axis=2, keepdims=True), 1e-6)).astype(np.float32)
+    boundary = m8 - cv2.erode(m8, np.ones((3, 3), np.uint8), borderType=cv2.BORDER_CONSTANT, borderValue=0)
+    vs, us = np.nonzero(boundary)
+    t = ViewTarget(mask=mask, sdf=sdf, normal=normal, contour=np.zeros((0, 2)), contour_normals=np.zeros((0, 2)))
+    if us.size:
+        p = np.stack([us, vs], axis=1).astype(np.float64)
+        d, n = t.sample(p)
+        t.contour = p - d[:, None] * n
+        t.contour_normals = n
+    return t
+
+
+def segment_view(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | None, settings) -> ViewTarget:
+    """Level-set segmentation of one view with the projected model as shape prior."""
+    if settings.segment:
+        mask = segment(image, prior_mask, settings.segmentation, plate=plate).mask
+    else:
+        mask = foreground_mask(image, plate)
+        if mask is None:
+            raise ValueError("segment=False needs a background plate")
+    return target_from_mask(mask)
+
+
+def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: float = 30.0,
+                    min_blob_fraction: float = 0.05) -> np.ndarray | None:
+    """(H, W) bool pixels that differ from the clean plate by more than ``threshold`` in some channel,
+    without specks (3x3 opening) and without blobs smaller than ``min_blob_fraction`` of the largest
+    (legs may be separate blobs). None without a plate."""
+    if plate is None:
+        return None
+    diff = np.abs(image.astype(np.int16) - plate.astype(np.int16)).max(axis=2)
+    mask = cv2.morphologyEx((diff > threshold).astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask)
+    if n <= 1:
+        return mask.astype(bool)
+    areas = stats[1:, cv2.CC_STAT_AREA]
+    keep = np.flatnonzero(areas >= min_blob_fraction * areas.max()) + 1
+    return np.isin(labels, keep)
+
+
+def _projected(V: np.ndarray, cam: Camera) -> tuple[np.ndarray, np.ndarray]:
+    depth = cam.world_to_camera(V)[:, 2]
+    return cam.project(V), depth
+
+
+def rasterize_triangles(tris: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """(H, W) bool union of 2D triangles (T, 3, 2) px: a pixel is set when its centre lies inside (or on
+    the edge of) any triangle, as an anti-aliased render thresholded at half coverage shows a straight
+    edge. Vectorised over (triangle, pixel-in-bounding-box) pairs; any winding."""
+    w, h = size
+    mask = np.zeros((h, w), bool)
+    if len(tris) == 0:
+        return mask
+    lo = np.ceil(tris.min(axis=1)).astype(np.int64)
+    hi = np.floor(tris.max(axis=1)).astype(np.int64)
+    lo = np.maximum(lo, 0)
+    hi = np.minimum(hi, [w - 1, h - 1])
+    nx = np.maximum(hi[:, 0] - lo[:, 0] + 1, 0)
+    ny = np.maximum(hi[:, 1] - lo[:, 1] + 1, 0)
+    count = nx * ny
+    total = int(count.sum())
+    if total == 0:
+        return mask
+    tri = np.repeat(np.arange(len(tris)), count)
+    k = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
+    px = lo[tri, 0] + k % nx[tri]
+    py = lo[tri, 1] + k // nx[tri]
+    a, b, c = tris[tri, 0], tris[tri, 1], tris[tri, 2]
+
+    def edge(p0, p1):
+        return (p1[:, 0] - p0[:, 0]) * (py - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (px - p0[:, 0])
+
+    e0, e1, e2 = edge(a, b), edge(b, c), edge(c, a)
+    inside = ((e0 >= 0) & (e1 >= 0) & (e2 >= 0)) | ((e0 <= 0) & (e1 <= 0) & (e2 <= 0))
+    mask[py[inside], px[inside]] = True
+    return mask
+
+
+def model_mask(V: np.ndarray, F: np.ndarray, cam: Camera) -> np.ndarray:
+    """(H, W) bool projected silhouette of the mesh (pixel centres inside the projected triangles).
+    Triangles with a vertex behind the camera are dropped."""
+    uv, depth = _projected(V, cam)
+    keep = np.all(depth[F] > 1e-3, axis=1)
+    return rasterize_triangles(uv[F[keep]], cam.size)
+
+
+def model_rim(V: np.ndarray, F: np.ndarray, cam: Camera, tolerance_px: float = 0.75) -> tuple[np.ndarray, np.ndarray]:
+    """Rim (occluding contour) vertices: on an edge between a front- and a back-facing triangle, and
+    projected within ``tolerance_px`` of the silhouette's outline (folds inside the silhouette excluded).
+
+    Returns:
+        (K,) vertex indices and their (K, 2) pixels.
+    """
+    c = cam.center
+    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    front = np.einsum("ij,ij->i", n, c - V[F[:, 0]]) > 0
+    edges = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    faces_of_edge = np.tile(np.arange(len(F)), 3)
+    key = np.sort(edges, axis=1)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    key, fe = key[order], faces_of_edge[order]
+    same = np.all(key[1:] == key[:-1], axis=1)
+    pair_a, pair_b = fe[:-1][same], fe[1:][same]
+    silhouette_edges = key[:-1][same][front[pair_a] != front[pair_b]]
+    verts = np.unique(silhouette_edges)
+    if verts.size == 0:
+        return verts, np.zeros((0, 2))
+    uv, depth = _projected(V[verts], cam)
+    target = target_from_mask(model_mask(V, F, cam))
+    w, h = cam.size
+    inside = (uv[:, 0] >= 0) & (uv[:, 0] <= w - 1) & (uv[:, 1] >= 0) & (uv[:, 1] <= h - 1) & (depth > 1e-3)
+    ok = inside & (np.abs(target.sample(uv)[0]) <= tolerance_px)
+    return verts[ok], uv[ok]
+
+
+def match(rim_idx: np.ndarray, rim_uv: np.ndarray, target: ViewTarget, settings) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rim points to the segmented edge (along the edge's normal, by its signed distance), plus the
+    symmetric direction: edge points to their nearest rim point, the target moved onto the edge's
+    tangent line so that sparse rim points are not dragged along the contour (point-to-line ICP).
+
+    Returns:
+        model vertex indices (M,), target pixels (M, 2), robust weights (M,) (Huber at 2 px, zero beyond
+        an outlier distance of max(15 px, 3 x the median)).
+    """
+    if target.contour.size == 0 or rim_idx.size == 0:
+        return np.zeros(0, int), np.zeros((0, 2)), np.zeros(0)
+    if rim_idx.size > settings.max_points_per_view:
+        sel = np.linspace(0, rim_idx.size - 1, settings.max_points_per_view).round().astype(int)
+        rim_idx, rim_uv = rim_idx[sel], rim_uv[sel]
+    d, n = target.sample(rim_uv)
+    idx, tgt, dist = [rim_idx], [rim_uv - d[:, None] * n], [np.abs(d)]
+    if settings.symmetric:
+        k = np.arange(len(target.contour))
+        if k.size > settings.max_points_per_view:
+            k = np.linspace(0, k.size - 1, settings.max_points_per_view).round().astype(int)
+        gap, j = cKDTree(rim_uv).query(target.contour[k])
+        nk = target.contour_normals[k]
+        off = np.einsum("ij,ij->i", target.contour[k] - rim_uv[j], nk)
+        idx.append(rim_idx[j])
+        tgt.append(rim_uv[j] + off[:, None] * nk)
+        dist.append(gap)
+    idx, tgt, dist = np.concatenate(idx), np.concatenate(tgt), np.concatenate(dist)
+    cutoff = max(15.0, 3.0 * float(np.median(dist)))
+    step = np.linalg.norm(tgt - np.concatenate([rim_uv, rim_uv[j]]) if settings.symmetric else tgt - rim_uv, axis=1)
+    weights = np.where(step <= 2.0, 1.0, 2.0 / np.maximum(step, 1e-9))
+    weights[dist > cutoff] = 0.0
+    return idx, tgt, weights
+
+
+def mask_iou(a: np.ndarray, b: np.ndarray) -> float:
+    """Intersection over union of two boolean masks (1.0 when both are empty)."""
+    union = np.logical_or(a, b).sum()
+    return 1.0 if union == 0 else float(np.logical_and(a, b).sum() / union)

@@ -1,0 +1,94 @@
+"""core/tracker: the whole silhouette tracker on a small synthetic capsule take (no Blender)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drapecap.core.tracker.frame import StageTimer
+from drapecap.core.tracker.settings import TrackerSettings
+from drapecap.core.tracker.track import initial_pose, track
+
+from .capsule_scene import backgrounds, capsule_model, render, ring_cameras, walk_poses
+
+
+def knee_errors_deg(model, poses, truth):
+    lay = model.chain.layout
+    ks = [lay.index("shin.L:0"), lay.index("shin.R:0")]
+    return np.array([np.rad2deg(np.abs(p[ks] - t[ks])) for p, t in zip(poses, truth)])
+
+
+def rough_start(model, x, seed=0):
+    """The truth moved by ~5 cm, ~5 deg at the root and ~10 deg at every joint: a user's rough posing."""
+    rng = np.random.default_rng(seed)
+    delta = np.concatenate([rng.normal(0, np.deg2rad(5), 3), rng.normal(0, 0.05, 3),
+                            rng.normal(0, np.deg2rad(10), model.chain.n_dofs)])
+    return model.chain.clamp(model.chain.retract(x, delta))
+
+
+class TestTrack:
+    def test_walk_from_a_rough_start(self):
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 6)
+        frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
+        results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(segment=False),
+                             plates=plates, start_pose=rough_start(model, truth[0])))
+        assert [r.frame for r in results] == list(frames)
+        err = knee_errors_deg(model, [r.pose for r in results], truth)
+        ious = np.array([r.iou for r in results])
+        print("knee errors (deg):", np.round(err, 2).tolist(), "mean IoU", ious.mean())
+        assert err.max() < 1.5
+        assert ious.min() > 0.95
+        assert all(set(r.timings) >= {"read", "segment", "silhouette", "correspond", "solve", "total"} for r in results)
+
+    def test_walk_with_level_set_segmentation(self):
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 3)
+        frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
+        results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(),
+                             plates=plates, start_pose=rough_start(model, truth[0], seed=1)))
+        err = knee_errors_deg(model, [r.pose for r in results], truth)
+        print("knee errors with segmentation (deg):", np.round(err, 2).tolist())
+        assert err.mean() < 3.0
+
+    def test_stopping_early_keeps_yielded_frames(self):
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 4)
+        read = []
+
+        def read_images(f):
+            read.append(f)
+            return render(model, cams, plates, truth[f - 1])
+
+        gen = track(model, cams, read_images, [1, 2, 3, 4], TrackerSettings(segment=False, icp_iterations=2),
+                    plates=plates, start_pose=truth[0])
+        first = next(gen)
+        gen.close()
+        assert first.frame == 1 and read == [1]
+
+
+class TestInitialPose:
+    def test_standing_subject_found_without_a_start_pose(self):
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        x = walk_poses(model, 1, start_yaw_deg=-70.0)[0]
+        lay = model.chain.layout
+        for name in ("shin.L:0", "shin.R:0"):
+            x[lay.index(name)] = 0.15  # standing, knees slightly bent
+        images = render(model, cams, plates, x)
+        found = initial_pose(model, cams, images, plates, TrackerSettings(segment=False), StageTimer())
+        guess_err = np.rad2deg(np.linalg.norm(model.chain.local(x, found)[:3]))
+        assert guess_err < 15.0, f"initial guess root rotation off by {guess_err:.1f} deg"
+        # the first frame of a track without a start pose refines that guess
+        found = next(track(model, cams, lambda f: images, [1], TrackerSettings(segment=False), plates=plates)).pose
+        err = knee_errors_deg(model, [found], [x])
+        yaw_err = np.rad2deg(np.linalg.norm(model.chain.local(x, found)[:3]))
+        print("initial pose: knee error", err, "root rotation error", yaw_err)
+        # Capsule legs show their heading only through the small feet: measured 6.6 deg here.
+        assert yaw_err < 10.0 and err.max() < 2.0
