@@ -12,13 +12,13 @@ Frames: see :mod:`.frame` (pelvis frame +Z up, subject faces -Y, column 0 in fro
 """
 
 from .collision import CollisionBody, Collider, SurfaceSampler
+from .constraints import free_edge_stretch, reconstrain
 from .drape import DrapeState, drape_grid, kinematic_step, lower_until_contact
 from .frame import FORWARD_LOCAL, LEFT_LOCAL, UP_LOCAL, WORLD_UP, column_directions
 from .grid import SkirtGrid, edge_lengths, grid_faces, skirt_from_measures
 from .joints import hanging_bones
 from .mesh_distance import exact_distance
 from .params import DrapeParams
-from .constraints import free_edge_stretch, reconstrain
 from .resample import skirt_from_mesh, tube_axis
 from .segments import find_segments, hanging_pivots
 from .skirt import DrapeResult, drape_skirt

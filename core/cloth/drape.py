@@ -43,6 +43,7 @@ class DrapeState:
             else a lower bound.
         exact: (R, C) None or mask of particles whose ``sd`` is exact (None = all).
         iterations: draping iterations performed that moved something.
+        layout: cache of (fixed mask, Segments) kept by :func:`current_segments`.
     """
 
     P: np.ndarray

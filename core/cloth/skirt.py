@@ -1,4 +1,19 @@
-"""Drape a skirt grid on a posed body: place, lift, drape, wind, reconstrain, push out."""
+"""Drape a skirt grid on a posed body (paper §3, Figs. 7-9).
+
+Pipeline of :func:`drape_skirt`:
+  1. place the grid with the pelvis (ring 0, the waistband, is pinned and never moves);
+  2. lift (not in the paper): columns whose rest shape cuts into the posed body (a raised or
+     spread leg) are first swung outward about their waistband particle until clear, so that
+     draping starts from a shape outside the body;
+  3. kinematic draping, ``params.iterations`` iterations (:mod:`.drape`);
+  4. optional wind (:mod:`.wind`);
+  5. reconstraining of the free particles (:mod:`.constraints`, Fig. 8), kept out of the body;
+  6. a final push-out of every unpinned particle to ``params.margin`` outside the body.
+Kinematic draping has no bending stiffness: a flared skirt that touches nothing swings in to
+hang straight down (its rings compress; compression is allowed), and neighbouring columns
+resting on different parts of the body can be left further apart than reconstraining can
+repair (``DrapeResult.max_stretch`` reports it).
+"""
 
 from __future__ import annotations
 
@@ -9,14 +24,13 @@ import numpy as np
 
 from ..kinematics.twist import exp_so3
 from .collision import Collider
+from .constraints import free_edge_stretch, reconstrain
 from .drape import DrapeState, kinematic_step
 from .frame import check_transform, horizontal, transform_points
 from .grid import SkirtGrid
 from .params import DrapeParams
-from .constraints import free_edge_stretch, reconstrain
 from .segments import hanging_pivots
 from .wind import Wind, apply_wind
-
 
 _DIAG_BOUND = 0.1  # metres: cap of the min_signed_distance diagnostic query
 
