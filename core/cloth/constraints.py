@@ -21,7 +21,6 @@ from .grid import edge_lengths
 
 
 _PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into the body
-_PUSH_EVERY = 1  # sweeps between push-outs
 
 
 def _edge_groups(R: int, C: int) -> list[tuple[tuple, tuple, str, tuple]]:
@@ -53,7 +52,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 rest_horizontal: np.ndarray, max_stretch: float = 1.1,
                 max_iterations: int = 100, target: float | None = None,
                 collider: Collider | None = None, margin: float = 0.0,
-                stall: int = 5) -> tuple[np.ndarray, int]:
+                stall: int = 5, distance: np.ndarray | None = None) -> tuple[np.ndarray, int]:
     """Pull stretched free edges of a (R, C, 3) grid back to rest length.
 
     Args:
@@ -65,8 +64,10 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         target: ratio they are projected to (default halfway between 1 and ``max_stretch``;
             1.0 = the rest "minimal distance", which converges worse: over-projection can cycle).
         collider, margin: if given, the particles moved are pushed out of the body to ``margin``
-            every two sweeps, so that pulling cloth together never drags it through a limb (the
+            after every sweep, so that pulling cloth together never drags it through a limb (the
             caller pushes out once more at the end).
+        distance: optional (R, C) lower bounds of the particles' signed distances at P; a
+            particle whose bound minus its motion stays above ``margin`` is not queried.
         stall: stop when the summed excess stretch of the violated edges has not dropped by 1 %
             over this many sweeps.
     Returns:
@@ -90,12 +91,13 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         wa, wb = w[ia], w[ib]
         wsum = wa + wb
         groups.append((ia, ib, rest, wa[..., None], wb[..., None], wsum > 0, np.where(wsum > 0, wsum, 1.0)))
+    lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)
     sweeps = 0
     history: list[float] = []
     for sweeps in range(1, max_iterations + 1):
         changed = False
         excess = 0.0
-        if collider is not None and (sweeps - 1) % _PUSH_EVERY == 0:
+        if collider is not None:
             X0 = X.copy()
         for ia, ib, rest, wa, wb, movable, wsum in groups:
             A, B = X[ia], X[ib]  # views into X
@@ -114,7 +116,11 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         history.append(excess)
         if len(history) > stall and excess > (1.0 - 1e-2) * history[-1 - stall]:
             break  # stalled: the remaining constraints are infeasible (or nearly so)
-        if collider is not None and (sweeps % _PUSH_EVERY == 0 or sweeps == max_iterations):
-            moved = np.any(X != X0, axis=-1)
-            X[moved] = collider.push_out(X[moved], margin, passes=1, upper_bound=margin + _PUSH_BOUND)
+        if collider is not None:
+            lower -= np.linalg.norm(X - X0, axis=-1)
+            check = np.any(X != X0, axis=-1) & (lower < margin)
+            if check.any():
+                before = X[check]
+                X[check] = collider.push_out(before, margin, passes=1, upper_bound=margin + _PUSH_BOUND)
+                lower[check] = margin  # pushed ones sit at the margin, the others are farther
     return X, sweeps

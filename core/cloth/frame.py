@@ -29,6 +29,14 @@ def transform_points(T: np.ndarray, X: np.ndarray) -> np.ndarray:
     return X @ T[:3, :3].T + T[:3, 3]
 
 
+def invert_transform(T: np.ndarray) -> np.ndarray:
+    """Inverse of a (4, 4) rigid transform (rotation transposed)."""
+    out = np.eye(4)
+    out[:3, :3] = T[:3, :3].T
+    out[:3, 3] = -T[:3, :3].T @ T[:3, 3]
+    return out
+
+
 def check_transform(T: np.ndarray, what: str) -> np.ndarray:
     """Validate a (4, 4) rigid transform; raises ValueError naming ``what``."""
     T = np.asarray(T, dtype=np.float64)

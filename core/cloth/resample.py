@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frame import FORWARD_LOCAL, UP_LOCAL, check_transform, transform_points
+from .frame import FORWARD_LOCAL, UP_LOCAL, check_transform, invert_transform, transform_points
 from .grid import SkirtGrid
 from .mesh_distance import check_mesh
 
@@ -56,7 +56,7 @@ def skirt_from_mesh(V: np.ndarray, F: np.ndarray, rings: int = 20, columns: int 
         raise ValueError(f"{name}: need rings >= 2 and columns >= 3, got {rings} x {columns}")
     if pelvis_world is not None:
         T = check_transform(pelvis_world, f"{name}: pelvis_world")
-        V = transform_points(np.linalg.inv(T), V)
+        V = transform_points(invert_transform(T), V)
     c, axis = tube_axis(V, F, name=name)
     e1 = FORWARD_LOCAL - (FORWARD_LOCAL @ axis) * axis
     if np.linalg.norm(e1) < 1e-6:

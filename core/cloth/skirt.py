@@ -26,7 +26,7 @@ from ..kinematics.twist import exp_so3
 from .collision import Collider
 from .constraints import free_edge_stretch, reconstrain
 from .drape import DrapeState, kinematic_step
-from .frame import check_transform, horizontal, transform_points
+from .frame import check_transform, horizontal, invert_transform, transform_points
 from .grid import SkirtGrid
 from .params import DrapeParams
 from .segments import hanging_pivots
@@ -143,7 +143,7 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
         if not kinematic_step(state, body, params):
             break
     t1 = time.perf_counter()
-    draped_local = transform_points(np.linalg.inv(T), state.P)
+    draped_local = transform_points(invert_transform(T), state.P)
     stopped = 0
     if wind is not None:
         stopped = apply_wind(state, body, wind.world_direction(T[:3, :3], params.up), wind.force_deg, params)
@@ -168,7 +168,8 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
     Returns positions (R, C, 3) and the number of constraint sweeps.
     """
     P, sweeps = reconstrain(state.P, ~state.fixed, rest_vertical, rest_horizontal, params.max_stretch,
-                            params.reconstrain_iterations, collider=body, margin=params.margin)
+                            params.reconstrain_iterations, collider=body, margin=params.margin,
+                            distance=state.sd)
     movable = ~state.pinned
     P[movable] = body.push_out(P[movable], params.margin)
     return P, sweeps

@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.core.cloth.frame import FORWARD_LOCAL, LEFT_LOCAL, check_transform, column_directions, horizontal
+from drapecap.core.cloth.frame import (FORWARD_LOCAL, LEFT_LOCAL, check_transform, column_directions, horizontal,
+                                     invert_transform)
+from drapecap.core.kinematics.twist import exp_so3
 
 
 class TestColumnDirections:
@@ -31,3 +33,11 @@ class TestCheckTransform:
 class TestHorizontal:
     def test_removes_the_up_component(self) -> None:
         np.testing.assert_allclose(horizontal(np.array([[1.0, 2.0, 3.0]])), [[1.0, 2.0, 0.0]])
+
+
+class TestInvertTransform:
+    def test_round_trip(self) -> None:
+        T = np.eye(4)
+        T[:3, :3] = exp_so3([0.3, -0.2, 1.1])
+        T[:3, 3] = [0.5, -1.0, 2.0]
+        np.testing.assert_allclose(invert_transform(T) @ T, np.eye(4), atol=1e-12)
