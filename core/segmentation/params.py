@@ -42,7 +42,11 @@ class LevelSetParams:
         max_pixels: ROIs larger than this many pixels are downscaled to it (30000) with INTER_AREA.
         plate_weight: with a background plate, initial share w of the plate component in
             p2 = w·N(plate, σ²) + (1 − w)·p_changed (0.6; then re-estimated by EM).
-        plate_sigma_min: floor of the robustly estimated plate noise σ, colour units (2.0).
+        plate_sigma_min: floor of the robustly estimated plate noise σ, colour units (8.0, one bin
+            width of the default histogram: a plate term much sharper than the histograms it competes
+            with makes object/background blend pixels on the boundary look "changed background" and
+            pushes the contour outwards; synthetic clean scene IoU 0.9865 with a floor of 2, 0.9935
+            with 8).
     """
 
     median_filter: int = 3
@@ -65,7 +69,7 @@ class LevelSetParams:
     margin_fraction: float = 0.15
     max_pixels: int = 30000
     plate_weight: float = 0.6
-    plate_sigma_min: float = 2.0
+    plate_sigma_min: float = 8.0
 
     def __post_init__(self) -> None:
         if self.colour_space not in COLOUR_SPACES:
