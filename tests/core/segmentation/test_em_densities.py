@@ -30,11 +30,12 @@ class TestRegionDensities:
         img = two_colour_image(rng)
         plate = img.copy()
         plate[:, :20] = (200, 90, 40)           # background plate; the left half is the object
-        d = RegionDensities(img, plate, LevelSetParams())
+        params = LevelSetParams(plate_sigma_min=2.0)
+        d = RegionDensities(img, plate, params)
         w1 = np.zeros((40, 40))
         w1[:, :20] = 1.0
         d.update(w1.ravel())
-        assert d.sigma == pytest.approx(LevelSetParams().plate_sigma_min)   # image == plate on background
+        assert d.sigma == pytest.approx(params.plate_sigma_min)   # image == plate on background
         assert d.share > 0.9
         lr = d.log_ratio(np.arange(40 * 40)).reshape(40, 40)
         assert (lr[:, 20:] < -3).all() and (lr[:, :20] > 3).all()
