@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
 
-from drapecap.core.segmentation.finite_differences import (curvature, curvature_at, gradient_at,
-                                                           interior_indices, pad_edge, refresh_padding)
+from drapecap.core.segmentation.finite_differences import (curvature, curvature_at, curvature_from_values,
+                                                           gradient_at, gradient_from_values, interior_indices,
+                                                           pad_edge, refresh_padding, stencil)
 
 
 class TestPadEdge:
@@ -26,6 +27,30 @@ class TestInteriorIndices:
         P = pad_edge(np.arange(12.0).reshape(3, 4))
         idx = interior_indices((3, 4), np.array([2]), np.array([1]))
         assert P.ravel()[idx][0] == 9.0
+
+
+class TestStencil:
+    def test_neighbour_order(self):
+        P = pad_edge(np.arange(20.0).reshape(4, 5))          # padded stride 7
+        idx = interior_indices((4, 5), np.array([1]), np.array([2]))
+        vals = P.ravel()[stencil(idx, 7)][:, 0]
+        # centre 7, +x 8, -x 6, +y 12, -y 2, +y+x 13, +y-x 11, -y+x 3, -y-x 1
+        np.testing.assert_array_equal(vals, [7, 8, 6, 12, 2, 13, 11, 3, 1])
+
+
+class TestGradientFromValues:
+    def test_central_differences(self):
+        v = np.array([[0.0], [3.0], [1.0], [10.0], [4.0], [0], [0], [0], [0]])
+        gx, gy = gradient_from_values(v)
+        assert gx[0] == 1.0 and gy[0] == 3.0
+
+
+class TestCurvatureFromValues:
+    def test_clipped(self):
+        v = np.zeros((9, 1))
+        v[1] = v[2] = 1.0      # pxx = 2 with a tiny gradient: clipped to +1
+        v[3] = 1e-3
+        assert curvature_from_values(v)[0] == 1.0
 
 
 class TestGradientAt:
