@@ -1,15 +1,17 @@
-"""Reconstraining after draping (paper Fig. 8): stretched edges of free particles back to rest.
+"""Reconstraining after draping (paper Fig. 8): stretched edges of free particles back.
 
-Rotations keep the distances along each column; the ring direction (column to column) stretches.
-Every edge with at least one free end that is longer than ``max_stretch * rest`` is projected
-back to its rest length (the minimal distance), moving only free particles (a fixed particle
-touches the skin and stays).  Kinematic draping can leave fixed points too far apart for the free particles between
-them (the constraints are then infeasible); the sweeps stop at ``max_iterations`` or when they stall, and the
-caller reports the remaining stretch (``free_edge_stretch``).  Edges are processed in disjoint
-colour groups (even / odd ring
-edges, even / odd column edges), i.e. a vectorised Gauss-Seidel sweep, repeated until no free
-edge exceeds the threshold or ``max_iterations`` sweeps.  Column edges take part too so that
-pulling a ring together does not stretch the columns.
+Rotations keep the distances along each column; the ring direction (column to column)
+stretches.  Every edge with at least one free end that is longer than ``max_stretch * rest`` is
+projected back towards its rest length (to ``target * rest``), moving only free particles (a
+fixed particle touches the skin and stays).  Edges are processed in disjoint colour groups (even
+/ odd / wrap-around ring edges, even / odd column edges), i.e. a vectorised Gauss-Seidel sweep,
+repeated until no free edge exceeds the threshold, ``max_iterations`` sweeps, or a stall.
+Column edges take part too so that pulling a ring together does not stretch the columns.
+
+Kinematic draping can leave fixed points too far apart for the free particles between them
+(e.g. taut columns from the waistband to different contacts on a spread leg): the constraints
+are then infeasible, the sweeps stall and the caller reports the remaining stretch
+(:func:`free_edge_stretch`).
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ import numpy as np
 
 from .collision import Collider
 from .grid import edge_lengths
-
 
 _PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into the body
 

@@ -11,10 +11,10 @@ from drapecap.core.cloth.constraints import free_edge_stretch, reconstrain
 MAX_STRETCH = 1.1  # the pinned threshold: no free edge longer than 1.1 x rest afterwards
 
 
-def _stretched(seed: int = 0):
-    g = skirt_from_measures(0.8, 1.4, 0.6, 12, 24)
+def _stretched(seed: int = 0, columns: int = 24):
+    g = skirt_from_measures(0.8, 1.4, 0.6, 12, columns)
     rng = np.random.default_rng(seed)
-    fixed = np.zeros((12, 24), bool)
+    fixed = np.zeros((12, columns), bool)
     fixed[0] = True
     fixed[5, ::6] = True  # a few contacts on the body
     P = g.local.copy()
@@ -23,8 +23,9 @@ def _stretched(seed: int = 0):
 
 
 class TestReconstrain:
-    def test_no_free_edge_beyond_threshold(self) -> None:
-        g, fixed, P = _stretched()
+    @pytest.mark.parametrize("columns", [24, 25])  # even and odd rings (wrap-around edge)
+    def test_no_free_edge_beyond_threshold(self, columns) -> None:
+        g, fixed, P = _stretched(columns=columns)
         assert free_edge_stretch(P, fixed, g.rest_vertical, g.rest_horizontal) > 1.5
         Q, sweeps = reconstrain(P, ~fixed, g.rest_vertical, g.rest_horizontal, MAX_STRETCH, 200)
         assert 0 < sweeps < 200
