@@ -19,6 +19,8 @@ class DrapeParams:
         iterations: draping iterations (the paper's 50).
         max_stretch: a free edge longer than ``max_stretch * rest`` is reconstrained (Fig. 8).
         reconstrain_iterations: cap on the constraint-projection sweeps.
+        reconstrain_target: ratio to rest a stretched edge is pulled back to; None = halfway
+            between 1 and ``max_stretch`` (converges better); 1.0 = the paper's "minimal distance".
         margin: after draping, particles (except the pinned waistband) are pushed to signed
             distance >= margin.
         lift_step_deg, lift_max_deg: a skirt column whose initial shape cuts into the posed body
@@ -33,6 +35,7 @@ class DrapeParams:
     iterations: int = 50
     max_stretch: float = 1.1
     reconstrain_iterations: int = 30
+    reconstrain_target: float | None = None
     margin: float = 0.002
     lift_step_deg: float = 5.0
     lift_max_deg: float = 120.0

@@ -168,7 +168,8 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
     Returns positions (R, C, 3) and the number of constraint sweeps.
     """
     P, sweeps = reconstrain(state.P, ~state.fixed, rest_vertical, rest_horizontal, params.max_stretch,
-                            params.reconstrain_iterations, collider=body, margin=params.margin,
+                            params.reconstrain_iterations, params.reconstrain_target,
+                            collider=body, margin=params.margin,
                             distance=state.sd)
     movable = ~state.pinned
     P[movable] = body.push_out(P[movable], params.margin)
