@@ -9,8 +9,9 @@ from drapecap.core.cloth.collision import CollisionBody
 from drapecap.core.cloth.drape import drape_grid, kinematic_step, start_state, swing_axes
 from drapecap.core.cloth.grid import edge_lengths
 from drapecap.core.cloth.params import DrapeParams
-from drapecap.core.cloth.primitives import plane_mesh
+from drapecap.core.cloth.primitives import capped_cylinder_sd, cylinder_mesh, plane_mesh
 from drapecap.core.cloth.segments import find_segments
+from drapecap.core.kinematics.twist import exp_so3
 
 TILT = np.deg2rad(20.0)
 NORMAL = np.array([0.0, -np.sin(TILT), np.cos(TILT)])  # plane z = tan(20 deg) y
@@ -59,6 +60,32 @@ class TestFig5TiltedPlane:
         # lowering a horizontal cloth onto z = tan(20) y: the y = +0.25 ring touches first
         np.testing.assert_array_equal(np.nonzero(state.fixed.any(axis=1))[0], [14])
         assert state.fixed[14].all()
+
+
+class TestFig5OverTheEdge:
+    def test_overhang_comes_to_rest_hanging(self) -> None:
+        # a round table (closed solid, r = 0.3 m) tilted 20 deg under a 0.8 m cloth: the middle
+        # lies on it, the rest hangs over the rim; swinging from horizontal to vertical at 2 deg a
+        # step takes ~45 iterations after the contacts, so this test allows 150 (stops at rest)
+        tilt = exp_so3([np.deg2rad(20.0), 0.0, 0.0])
+        c0, c1 = np.zeros(3), tilt @ np.array([0.0, 0.0, 0.05])
+        V, F = cylinder_mesh(c0, c1, 0.3, rings=3, segments=64)
+        body = CollisionBody.build(V, F)
+        P = _flat_cloth(21, 21, 0.5) * [1.6, 1.6, 1.0]  # 0.8 m side
+        v0, _ = edge_lengths(P)
+        params = DrapeParams(iterations=150)
+        state = drape_grid(P, np.zeros((21, 21), bool), body, params)
+        assert state.iterations < 150 and 0 < state.fixed.sum() < 21 * 21
+        again = state.copy()
+        assert not kinematic_step(again, body, params)
+        assert np.abs(again.P - state.P).max() <= 1e-9
+        # every free segment hangs straight below its pivot
+        seg = find_segments(state.fixed, state.P)
+        d = seg.far - seg.pivot
+        assert np.all(np.linalg.norm(d[seg.valid, :2], axis=1) <= 1e-9)
+        v1, _ = edge_lengths(state.P)
+        assert np.abs(v1 - v0).max() <= 1e-9
+        assert capped_cylinder_sd(state.P.reshape(-1, 3), c0, c1, 0.3).min() >= 0.0
 
 
 class TestFig6Joint:
