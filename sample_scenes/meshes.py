@@ -163,7 +163,7 @@ def body_mesh(body: Anthropometry, around: int = 32, leg_around: int = 24) -> Me
     return MeshData(vertices=vertices, faces=faces, groups=groups)
 
 
-def skirt_mesh(skirt: SkirtSpec, body: Anthropometry, margin: float = 0.012) -> MeshData:
+def skirt_mesh(skirt: SkirtSpec, body: Anthropometry, margin: float = 0.008) -> MeshData:
     """The skirt's grid tube: vertex ``r * columns + c`` is ring r (0 = waistband) and column c.
 
     Rings run from the body's waist down an A-line (circumference linear from waist to hem, width/depth
@@ -173,21 +173,28 @@ def skirt_mesh(skirt: SkirtSpec, body: Anthropometry, margin: float = 0.012) -> 
     """
     girth, aspect, back = torso_profile(body)
     zw = body.waist_height
+    if skirt.waist_circumference <= float(girth(zw)):
+        raise ValueError(f"SkirtSpec.waist_circumference {skirt.waist_circumference} m must exceed the body's "
+                         f"waist girth {float(girth(zw)):.3f} m")
     aspect_w = float(aspect(zw))
     t = np.linspace(0.0, 1.0, skirt.rings)
     circ = skirt.waist_circumference + (skirt.hem_circumference - skirt.waist_circumference) * t
     asp = aspect_w + (1.0 - aspect_w) * t
-    a, b = ellipse_semi_axes(circ, asp)
-    # Drop per ring so that the length along the surface (at the side) equals skirt.length.
-    da = np.diff(a)
-    dz_side = np.sqrt(np.maximum((skirt.length / (skirt.rings - 1)) ** 2 - da ** 2, 1e-8))
-    z = zw - np.concatenate([[0.0], np.cumsum(dz_side)])
-    z_body = np.clip(z, body.hip_joint_height - 0.13 * body.height / 1.68, body.torso_top)
-    ba, bb = ellipse_semi_axes(girth(z_body), aspect(z_body))
-    inside = z > body.hip_joint_height - 0.10 * body.height / 1.68
-    a = np.where(inside, np.maximum(a, ba + margin), a)
-    b = np.where(inside, np.maximum(b, bb + margin), b)
-    centers = np.stack([np.zeros_like(z), np.where(inside, back(z_body), 0.0), z], axis=1)
+    a0, b0 = ellipse_semi_axes(circ, asp)
+    a, b, y = a0, b0, np.zeros(skirt.rings)
+    low = body.hip_joint_height - 0.13 * body.height / 1.68
+    for _ in range(6):  # fixed point: ring drops <-> widening at those heights
+        # Drop per ring so that the length along the surface at the side (column 0) equals skirt.length.
+        seg = skirt.length / (skirt.rings - 1)
+        dz = np.sqrt(np.maximum(seg ** 2 - np.diff(a) ** 2 - np.diff(y) ** 2, 1e-12))
+        z = zw - np.concatenate([[0.0], np.cumsum(dz)])
+        z_body = np.clip(z, low, body.torso_top)
+        ba, bb = ellipse_semi_axes(girth(z_body), aspect(z_body))
+        inside = (z > low + 0.03 * body.height / 1.68) & (np.arange(skirt.rings) >= skirt.pinned_rings)
+        a = np.where(inside, np.maximum(a0, ba + margin), a0)
+        b = np.where(inside, np.maximum(b0, bb + margin), b0)
+        y = np.where(inside, back(z_body), 0.0)
+    centers = np.stack([np.zeros_like(z), y, z], axis=1)
     ex, ey = np.eye(3)[0], np.eye(3)[1]
     v, f = loft(centers, a, b, ex, ey, skirt.columns, cap_start=False, cap_end=False)
     ring = np.repeat(np.arange(skirt.rings), skirt.columns)

@@ -74,9 +74,9 @@ def ground_each_frame(motion: Motion, body: Anthropometry) -> Motion:
 
 
 def walk(n: int, body: Anthropometry) -> Motion:
-    """Slow straight walk toward -Y (0.6 m/s, 1.1 s gait cycle), centred on the origin."""
+    """Slow straight walk toward -Y (0.6 m/s, 1.0 s gait cycle), centred on the origin."""
     t = np.arange(n) / FPS
-    period, speed = 1.1, 0.6
+    period, speed = 1.0, 0.6
     knee = _periodic([(0, 5), (0.14, 17), (0.38, 5), (0.6, 38), (0.72, 62), (0.88, 25), (1, 5)])
     hip = _periodic([(0, 27), (0.2, 18), (0.52, -10), (0.65, 5), (0.87, 31), (1, 27)])
     ankle = _periodic([(0, 0), (0.08, -6), (0.42, 10), (0.62, -17), (0.75, 2), (0.9, 0), (1, 0)])
@@ -97,7 +97,7 @@ def dance(n: int, body: Anthropometry) -> Motion:
     """Crossing side steps while the body turns 180 degrees over 4 s; the hips sway so the skirt swings."""
     t = np.arange(n) / FPS
     turn = 4.0  # seconds for the half turn (a 240-frame take); shorter takes show its beginning
-    step = 0.9  # seconds per crossing step
+    step = 0.8  # seconds per crossing step (the sway's period 2 * step divides the 4 s turn)
     ph = t / step
     lift = np.clip(np.sin(np.pi * np.mod(ph, 1.0)), 0, None) ** 1.5  # 0 -> 1 -> 0 within each step
     left_swings = (np.floor(ph) % 2) == 0
@@ -134,7 +134,7 @@ def knee_bend(n: int, body: Anthropometry) -> Motion:
     k = 115.0 * np.sin(np.pi * np.mod(t / period, 1.0)) ** 2
     dors, tilt = 0.28 * k, 0.22 * k
     hip_flex = k - dors + tilt
-    legs = {s: {"hip": {"flexion": hip_flex, "abduction": 0.08 * k}, "knee": {"flexion": k},
+    legs = {s: {"hip": {"flexion": hip_flex}, "knee": {"flexion": k},
                 "ankle": {"dorsiflexion": dors}} for s in ("L", "R")}
     m = _assemble(t, legs, np.zeros(n), tilt, np.zeros(n), np.zeros((n, 2)))
     j = m.joint_positions(body.bone_lengths(), body.hip_half_width)

@@ -1,0 +1,55 @@
+"""The camera ring: the paper's layout, plausible intrinsics, the subject kept in view."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drapecap.sample_scenes.anthropometry import Anthropometry
+from drapecap.sample_scenes.meshes import body_mesh
+from drapecap.sample_scenes.motions import make_motion
+from drapecap.sample_scenes.rig import fit_ring, ring_cameras, subject_points
+
+
+class TestRingCameras:
+    def test_layout_and_intrinsics(self):
+        target = np.array([0.0, 0.0, 0.85])
+        cams = ring_cameras(3.5, (640, 480), target, distortion=True)
+        assert [c.name for c in cams] == ["cam_01", "cam_02", "cam_03", "cam_04"]
+        for c in cams:
+            assert np.linalg.norm(c.center[:2]) == pytest.approx(3.5)
+            assert 1.0 <= c.center[2] <= 1.5
+            to_target = (target - c.center) / np.linalg.norm(target - c.center)
+            assert c.optical_axis @ to_target == pytest.approx(1.0)
+            assert 600 <= c.K[0, 0] <= 700 and c.K[0, 0] == c.K[1, 1]
+            assert 0 < abs(c.K[0, 2] - 319.5) < 10 and -0.1 <= c.dist[0] <= -0.05
+        azimuths = sorted(np.degrees(np.arctan2(c.center[1], c.center[0])) for c in cams)
+        np.testing.assert_allclose(np.diff(azimuths), 90.0)
+
+    def test_scales_with_size(self):
+        small = ring_cameras(3.5, (160, 120), np.zeros(3))[0]
+        big = ring_cameras(3.5, (640, 480), np.zeros(3))[0]
+        assert small.K[0, 0] * 4 == pytest.approx(big.K[0, 0]) and small.dist.size == 0
+
+
+class TestFitRing:
+    def test_walk_stays_in_view(self):
+        body = Anthropometry()
+        motion = make_motion("walk", 240, body)
+        mesh = body_mesh(body)
+        names = sorted(mesh.groups)
+        bones = list(np.asarray(names)[np.stack([mesh.groups[n] for n in names], 1).argmax(1)])
+        pts = subject_points(motion, body, mesh.vertices, bones)
+        radius, target = fit_ring(pts, (640, 480), 0.56)
+        assert 3.0 <= radius <= 6.0
+        for cam in ring_cameras(radius, (640, 480), target, center_xy=target[:2]):
+            uv = cam.project(pts.reshape(-1, 3))
+            assert uv.min() > 0 and uv[:, 0].max() < 640 and uv[:, 1].max() < 480
+
+    def test_subject_points_follow_bones(self):
+        body = Anthropometry()
+        motion = make_motion("knee_bend", 60, body)
+        foot_tip = np.array([[body.hip_half_width, -body.foot_forward, body.ankle_height]])
+        pts = subject_points(motion, body, foot_tip, ["foot.L"])
+        j = motion.joint_positions(body.bone_lengths(), body.hip_half_width)
+        np.testing.assert_allclose(pts[:, 0], j["toe.L"], atol=1e-12)
