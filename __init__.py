@@ -12,6 +12,8 @@ _MODULES = (
     "operators.scene_cameras",
     "operators.import_cameras",
     "operators.import_footage",
+    "operators.track",
+    "addon.cli_command",
     "addon.panels",
 )
 

@@ -63,4 +63,31 @@ class DRAPECAP_PT_footage(_DrapeCapPanel, bpy.types.Panel):
                     layout.label(text=f"{obj.name}: offset {obj[PROP_OFFSET]}")
 
 
-CLASSES = (DRAPECAP_UL_footage, DRAPECAP_PT_cameras, DRAPECAP_PT_footage)
+class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
+    bl_label = "Track"
+    bl_idname = "DRAPECAP_PT_track"
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.drapecap
+        layout.prop(settings, "armature")
+        layout.prop(settings, "body")
+        layout.prop(settings, "bone_map")
+        layout.prop(settings, "use_armature_pose")
+        row = layout.row(align=True)
+        row.prop(context.scene, "frame_start", text="Start")
+        row.prop(context.scene, "frame_end", text="End")
+        col = layout.column()
+        col.enabled = settings.armature is not None and settings.body is not None
+        op = col.operator("drapecap.track", icon="ARMATURE_DATA")
+        if settings.armature is not None and settings.body is not None:
+            op.armature = settings.armature.name
+            op.body = settings.body.name
+            op.bone_map = settings.bone_map
+            op.use_armature_pose = settings.use_armature_pose
+        arm = settings.armature
+        if arm is not None and "drapecap_confidence" in arm:
+            layout.label(text=f"Confidence at this frame: {arm['drapecap_confidence']:.2f}")
+
+
+CLASSES = (DRAPECAP_UL_footage, DRAPECAP_PT_cameras, DRAPECAP_PT_footage, DRAPECAP_PT_track)

@@ -16,7 +16,23 @@ class DRAPECAP_PG_footage_item(bpy.types.PropertyGroup):
     )
 
 
+def _is_armature(self, obj) -> bool:
+    return obj.type == "ARMATURE"
+
+
+def _is_mesh(self, obj) -> bool:
+    return obj.type == "MESH"
+
+
 class DRAPECAP_PG_scene(bpy.types.PropertyGroup):
+    armature: bpy.props.PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
+                                        description="The subject's armature, tracked and keyed")
+    body: bpy.props.PointerProperty(name="Body", type=bpy.types.Object, poll=_is_mesh,
+                                    description="The subject's body mesh, skinned to the armature")
+    bone_map: bpy.props.StringProperty(name="Bone Map", subtype="FILE_PATH",
+                                       description="JSON {role: bone} for rigs whose bone names are not recognised")
+    use_armature_pose: bpy.props.BoolProperty(name="Start From Armature Pose", default=False,
+                                              description="Use the armature's pose at the first frame as the start")
     calibration_path: bpy.props.StringProperty(name="Calibration", subtype="FILE_PATH")
     footage_dir: bpy.props.StringProperty(
         name="Footage Folder", description="Folder with one video or image folder per camera", subtype="DIR_PATH",

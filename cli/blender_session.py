@@ -26,8 +26,21 @@ def new_scene() -> None:
     """Start from an empty file (factory settings, no default cube, camera or light)."""
     import bpy
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
     ensure_registered()
+    # read_homefile keeps the preferences (and so an enabled extension); read_factory_settings would not
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
+
+
+def open_blend(path: str | Path) -> None:
+    """Open a .blend as the current file (the extension stays registered)."""
+    import bpy
+
+    ensure_registered()
+    path = Path(path)
+    if not path.is_file():
+        log(f"drapecap: {path}: no such .blend file")
+        raise SystemExit(1)
+    bpy.ops.wm.open_mainfile(filepath=str(path), load_ui=False)
 
 
 def run_operator(op, **kwargs) -> set[str]:

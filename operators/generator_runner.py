@@ -44,14 +44,19 @@ class GeneratorOperatorMixin:
             return False
         self._done = 0
         self._started = time.perf_counter()
-        self._cancelled = False
+        self._failed = False
         return True
 
     def _step(self, context) -> bool:
-        """Advance by one item; False when the generator is exhausted."""
+        """Advance by one item; False when the generator is exhausted. A ``UserError`` raised by the
+        work itself is reported and ends the run, keeping what was done."""
         try:
             item = next(self._gen)
         except StopIteration:
+            return False
+        except UserError as exc:
+            self.report({"ERROR"}, str(exc))
+            self._failed = True
             return False
         self.consume(context, item)
         self._done += 1
@@ -77,7 +82,7 @@ class GeneratorOperatorMixin:
                 pass
         except KeyboardInterrupt:
             return self._end(context, cancelled=True)
-        return self._end(context, cancelled=False)
+        return self._end(context, cancelled=self._failed)
 
     def invoke(self, context, event):
         if bpy.app.background or context.window_manager is None or context.window is None:
@@ -101,7 +106,7 @@ class GeneratorOperatorMixin:
         if context.area is not None:
             context.area.tag_redraw()
         if not more:
-            return self._stop_modal(context, cancelled=False)
+            return self._stop_modal(context, cancelled=self._failed)
         return {"RUNNING_MODAL"}
 
     def _stop_modal(self, context, cancelled: bool):

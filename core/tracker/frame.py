@@ -17,6 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from ..camera import Camera
+from ..correspondence import mask_iou
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, solve_pose
@@ -62,7 +63,8 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
             if target is None:
                 continue
             with timer("silhouette"):
-                rim_idx, rim_uv = views.model_rim(Vp, model.faces, cam)
+                rim = model.renderer.render(Vp, cam).rim
+                rim_idx, rim_uv = rim.vertex_ids, rim.uv
             if rim_idx.size == 0:
                 continue
             with timer("correspond"):
@@ -93,7 +95,7 @@ def silhouette_ious(model: BodyModel, cameras: Sequence[Camera], targets: Sequen
         out = np.full(len(cameras), np.nan)
         for ci, (cam, target) in enumerate(zip(cameras, targets)):
             if target is not None:
-                out[ci] = views.mask_iou(views.model_mask(Vp, model.faces, cam), target.mask)
+                out[ci] = mask_iou(model.renderer.render(Vp, cam).mask, target.mask)
     return out
 
 
@@ -103,7 +105,7 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     """Segment every camera's image with the model projected in pose ``x`` as the shape prior."""
     with timer("silhouette"):
         _, Vp = model.posed(x)
-        priors = [views.model_mask(Vp, model.faces, cam) for cam in cameras]
+        priors = [model.renderer.render(Vp, cam).mask for cam in cameras]
     targets: list[views.ViewTarget | None] = []
     with timer("segment"):
         for ci, image in enumerate(images):

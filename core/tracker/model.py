@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.skinning import Skin
+from ..silhouette import SilhouetteRenderer
 
 
 @dataclass
@@ -23,6 +24,13 @@ class BodyModel:
     skin: Skin
     faces: np.ndarray
     bone_of_joint: dict[str, str]
+    renderer: SilhouetteRenderer = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.faces = np.asarray(self.faces, dtype=np.int64)
+        # masks and rims of the posed body; the edge topology is built once here
+        self.renderer = SilhouetteRenderer(self.faces, self.skin.n_vertices, rim_tolerance=0.75, cull_backfaces=True,
+                                           name=self.skin.name)
 
     @property
     def chain(self) -> KinematicChain:

@@ -1,7 +1,6 @@
-"""Per-camera observations for the tracker: model masks and rims, segmentation targets, matching.
+"""Per-camera observations for the tracker: segmentation targets and rim-to-edge matching.
 
-The tracker's single doorway to the segmentation / silhouette / correspondence modules, so that the
-frame loop reads as the paper's algorithm.
+The model's own masks and rims come from core/silhouette (``BodyModel.renderer``).
 """
 
 from __future__ import annotations
@@ -12,7 +11,6 @@ import cv2
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..camera import Camera
 from ..segmentation import segment
 
 
@@ -104,81 +102,6 @@ def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: floa
     return np.isin(labels, keep)
 
 
-def _projected(V: np.ndarray, cam: Camera) -> tuple[np.ndarray, np.ndarray]:
-    depth = cam.world_to_camera(V)[:, 2]
-    return cam.project(V), depth
-
-
-def rasterize_triangles(tris: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """(H, W) bool union of 2D triangles (T, 3, 2) px: a pixel is set when its centre lies inside (or on
-    the edge of) any triangle, as an anti-aliased render thresholded at half coverage shows a straight
-    edge. Vectorised over (triangle, pixel-in-bounding-box) pairs; any winding."""
-    w, h = size
-    mask = np.zeros((h, w), bool)
-    if len(tris) == 0:
-        return mask
-    lo = np.ceil(tris.min(axis=1)).astype(np.int64)
-    hi = np.floor(tris.max(axis=1)).astype(np.int64)
-    lo = np.maximum(lo, 0)
-    hi = np.minimum(hi, [w - 1, h - 1])
-    nx = np.maximum(hi[:, 0] - lo[:, 0] + 1, 0)
-    ny = np.maximum(hi[:, 1] - lo[:, 1] + 1, 0)
-    count = nx * ny
-    total = int(count.sum())
-    if total == 0:
-        return mask
-    tri = np.repeat(np.arange(len(tris)), count)
-    k = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
-    px = lo[tri, 0] + k % nx[tri]
-    py = lo[tri, 1] + k // nx[tri]
-    a, b, c = tris[tri, 0], tris[tri, 1], tris[tri, 2]
-
-    def edge(p0, p1):
-        return (p1[:, 0] - p0[:, 0]) * (py - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (px - p0[:, 0])
-
-    e0, e1, e2 = edge(a, b), edge(b, c), edge(c, a)
-    inside = ((e0 >= 0) & (e1 >= 0) & (e2 >= 0)) | ((e0 <= 0) & (e1 <= 0) & (e2 <= 0))
-    mask[py[inside], px[inside]] = True
-    return mask
-
-
-def model_mask(V: np.ndarray, F: np.ndarray, cam: Camera) -> np.ndarray:
-    """(H, W) bool projected silhouette of the mesh (pixel centres inside the projected triangles).
-    Triangles with a vertex behind the camera are dropped."""
-    uv, depth = _projected(V, cam)
-    keep = np.all(depth[F] > 1e-3, axis=1)
-    return rasterize_triangles(uv[F[keep]], cam.size)
-
-
-def model_rim(V: np.ndarray, F: np.ndarray, cam: Camera, tolerance_px: float = 0.75) -> tuple[np.ndarray, np.ndarray]:
-    """Rim (occluding contour) vertices: on an edge between a front- and a back-facing triangle, and
-    projected within ``tolerance_px`` of the silhouette's outline (folds inside the silhouette excluded).
-
-    Returns:
-        (K,) vertex indices and their (K, 2) pixels.
-    """
-    c = cam.center
-    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-    front = np.einsum("ij,ij->i", n, c - V[F[:, 0]]) > 0
-    edges = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
-    faces_of_edge = np.tile(np.arange(len(F)), 3)
-    key = np.sort(edges, axis=1)
-    order = np.lexsort((key[:, 1], key[:, 0]))
-    key, fe = key[order], faces_of_edge[order]
-    same = np.all(key[1:] == key[:-1], axis=1)
-    pair_a, pair_b = fe[:-1][same], fe[1:][same]
-    silhouette_edges = key[:-1][same][front[pair_a] != front[pair_b]]
-    verts = np.unique(silhouette_edges)
-    if verts.size == 0:
-        return verts, np.zeros((0, 2))
-    uv, depth = _projected(V[verts], cam)
-    target = target_from_mask(model_mask(V, F, cam))
-    w, h = cam.size
-    inside = (uv[:, 0] >= 0) & (uv[:, 0] <= w - 1) & (uv[:, 1] >= 0) & (uv[:, 1] <= h - 1) & (depth > 1e-3)
-    ok = inside & (np.abs(target.sample(uv)[0]) <= tolerance_px)
-    return verts[ok], uv[ok]
-
-
 def match(rim_idx: np.ndarray, rim_uv: np.ndarray, target: ViewTarget, settings) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rim points to the segmented edge (along the edge's normal, by its signed distance), plus the
     symmetric direction: edge points to their nearest rim point, the target moved onto the edge's
@@ -211,9 +134,3 @@ def match(rim_idx: np.ndarray, rim_uv: np.ndarray, target: ViewTarget, settings)
     weights = np.where(step <= 2.0, 1.0, 2.0 / np.maximum(step, 1e-9))
     weights[dist > cutoff] = 0.0
     return idx, tgt, weights
-
-
-def mask_iou(a: np.ndarray, b: np.ndarray) -> float:
-    """Intersection over union of two boolean masks (1.0 when both are empty)."""
-    union = np.logical_or(a, b).sum()
-    return 1.0 if union == 0 else float(np.logical_and(a, b).sum() / union)

@@ -8,7 +8,6 @@ from drapecap.core.camera import Camera, look_at
 from drapecap.core.kinematics.skinning import Skin
 from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.tracker.model import BodyModel
-from drapecap.core.tracker.views import model_mask
 
 
 def tube(a, b, r, rings=10, cols=16):
@@ -74,7 +73,7 @@ def render(model: BodyModel, cameras, plates, x, seed=0, noise=3.0) -> list[np.n
     images = []
     for cam, plate in zip(cameras, plates):
         img = plate.astype(float).copy()
-        m = model_mask(V, model.faces, cam)
+        m = model.renderer.render(V, cam).mask
         img[m] = [190, 140, 120]
         img += rng.normal(0, noise, img.shape)
         images.append(np.clip(img, 0, 255).astype(np.uint8))

@@ -1,0 +1,103 @@
+"""``python -m drapecap track TAKE --out OUT.blend``: track a take (or explicit files) and bake the armature."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from .blender_session import log, open_blend, run_operator, save_blend
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("take", nargs="?", help="take folder (with take.toml)")
+    parser.add_argument("--out", required=True, help="the .blend to write")
+    parser.add_argument("--frames", default="", help="A:B inclusive (default: the take's range)")
+    parser.add_argument("--no-cloth", action="store_true", help="track without the cloth model")
+    parser.add_argument("--calibration", help="calibration file (instead of a take folder)")
+    parser.add_argument("--footage", help="folder with one video or numbered image folder per camera")
+    parser.add_argument("--subject", help="the subject .blend (armature + skinned body)")
+    parser.add_argument("--armature", help="armature object name in the subject file")
+    parser.add_argument("--body", help="body mesh object name in the subject file")
+    parser.add_argument("--skirt", default="", help="skirt mesh object name (cloth model; later)")
+    parser.add_argument("--background", default="", help="folder with one <camera>.png plate per camera")
+    parser.add_argument("--bone-map", default="", help="JSON {role: bone} for unrecognised bone names")
+    parser.add_argument("--no-segmentation", action="store_true", help="use background-plate differences only")
+
+
+def _inputs(args: argparse.Namespace) -> dict:
+    """Resolve a take folder or the explicit arguments into one description."""
+    if args.take:
+        from ..core.take import read_manifest
+
+        root = Path(args.take).resolve()
+        m = read_manifest(root)
+        return {
+            "calibration": root / m.calibration, "subject": root / m.subject, "armature": m.armature,
+            "body": m.body, "frames": (m.frame_start, m.frame_end),
+            "mapping": {cam: str((root / c.footage.format(frame=m.frame_start)).parent) for cam, c in m.cameras.items()},
+            # footage files carry the take's frame numbers: the first file is scene frame ``frame_start``
+            "offsets": {cam: 1 - m.frame_start for cam in m.cameras},
+            "backgrounds": {cam: str(root / c.background) for cam, c in m.cameras.items() if c.background},
+        }
+    missing = [n for n in ("calibration", "footage", "subject", "armature", "body") if not getattr(args, n)]
+    if missing:
+        raise SystemExit(f"drapecap track: give a take folder, or --{' --'.join(missing)}")
+    bg = Path(args.background) if args.background else None
+    return {"calibration": Path(args.calibration), "subject": Path(args.subject), "armature": args.armature,
+            "body": args.body, "frames": None, "directory": str(Path(args.footage).resolve()),
+            "background_dir": bg}
+
+
+def run(args: argparse.Namespace) -> int:
+    import bpy
+
+    from ..core.take import TakeError
+
+    try:
+        spec = _inputs(args)
+    except TakeError as exc:
+        log(f"drapecap track: {exc}")
+        return 1
+    open_blend(spec["subject"])
+    run_operator(bpy.ops.drapecap.import_cameras, filepath=str(spec["calibration"]))
+    if "mapping" in spec:
+        run_operator(bpy.ops.drapecap.import_footage, mapping=json.dumps(spec["mapping"]),
+                     offsets=json.dumps(spec["offsets"]))
+    else:
+        run_operator(bpy.ops.drapecap.import_footage, directory=spec["directory"])
+    _set_backgrounds(spec)
+    scene = bpy.context.scene
+    if args.frames:
+        a, b = (int(v) for v in args.frames.split(":"))
+    elif spec["frames"]:
+        a, b = spec["frames"]
+    else:
+        a, b = scene.frame_start, scene.frame_end
+    scene.frame_start, scene.frame_end = a, b
+    start = time.perf_counter()
+    log(f"drapecap track: frames {a}-{b}, {len([o for o in scene.objects if o.type == 'CAMERA'])} cameras")
+    run_operator(bpy.ops.drapecap.track, armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=b,
+                 bone_map=args.bone_map, use_segmentation=not args.no_segmentation)
+    elapsed = time.perf_counter() - start
+    path = save_blend(args.out)
+    log(f"drapecap track: wrote {path} ({b - a + 1} frames in {elapsed:.1f} s, {elapsed / (b - a + 1):.2f} s/frame)")
+    return 0
+
+
+def _set_backgrounds(spec: dict) -> None:
+    """Record each camera's clean plate (take: background/<camera>.png) on its camera object."""
+    import bpy
+
+    from ..operators.import_footage import scene_cameras
+    from ..operators.track_session import PROP_BACKGROUND
+
+    for obj in scene_cameras(bpy.context.scene):
+        name = str(obj.get("drapecap_camera", obj.name))
+        path = spec.get("backgrounds", {}).get(name)
+        if path is None and spec.get("background_dir"):
+            candidate = Path(spec["background_dir"]) / f"{name}.png"
+            path = str(candidate) if candidate.is_file() else None
+        if path:
+            obj[PROP_BACKGROUND] = path

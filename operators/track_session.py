@@ -1,0 +1,113 @@
+"""Everything ``drapecap.track`` needs, read from the scene and validated before any frame is tracked."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import bpy
+import cv2
+import numpy as np
+
+from ..core.camera import Camera
+from ..core.footage import FootageError, FootageSource, open_source
+from ..core.footage.fit import fit_to_calibration
+from ..core.rig import RigError
+from ..core.rig.bone_map import load_bone_map
+from ..core.rig.pose_bones import written_bones
+from ..core.rig.skin import subject_skin
+from ..core.rig.subject_chain import SubjectChain, build_subject_chain
+from ..core.tracker.model import BodyModel
+from .generator_runner import UserError
+from .import_footage import PROP_FOOTAGE, PROP_OFFSET, scene_cameras
+from .rig_data import check_writable, read_armature, read_skinned_mesh
+from .scene_cameras import camera_from_object
+
+PROP_BACKGROUND = "drapecap_background"
+
+
+@dataclass
+class TrackSession:
+    """The scene's tracking problem in core types.
+
+    Attributes:
+        subject: the armature's chain (roles, rest frames).
+        model: the body the tracker poses and projects.
+        cameras: calibrated cameras with footage, in a fixed order.
+        sources: one footage source per camera.
+        plates: one clean background plate (RGB, calibrated size) or None per camera.
+        frames: the frames to track.
+    """
+
+    subject: SubjectChain
+    model: BodyModel
+    cameras: list[Camera]
+    sources: list[FootageSource]
+    plates: list[np.ndarray | None]
+    frames: list[int]
+
+    def read_images(self, frame: int) -> list[np.ndarray | None]:
+        """One RGB frame per camera, at its calibrated size."""
+        return [fit_to_calibration(np.asarray(src.read_take_frame(frame)), cam.size)
+                for cam, src in zip(self.cameras, self.sources)]
+
+    def close(self) -> None:
+        for src in self.sources:
+            src.close()
+
+
+def read_plate(path: str, cam: Camera) -> np.ndarray:
+    img = cv2.imread(path, cv2.IMREAD_COLOR)
+    if img is None:
+        raise UserError(f"{path}: background plate of camera '{cam.name}' cannot be read")
+    return fit_to_calibration(cv2.cvtColor(img, cv2.COLOR_BGR2RGB), cam.size)
+
+
+def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, frame_start: int, frame_end: int,
+                  bone_map_path: str = "") -> TrackSession:
+    """Validate the scene for tracking and convert it; raises UserError naming what is wrong."""
+    arm = bpy.data.objects.get(armature_name)
+    if arm is None or arm.type != "ARMATURE":
+        raise UserError(f"'{armature_name}' is not an armature object in this file")
+    body = bpy.data.objects.get(body_name)
+    if body is None or body.type != "MESH":
+        raise UserError(f"'{body_name}' is not a mesh object in this file")
+    cams = [o for o in scene_cameras(scene) if PROP_FOOTAGE in o]
+    without = [o.name for o in scene_cameras(scene) if PROP_FOOTAGE not in o]
+    if without:
+        raise UserError(f"cameras without footage: {', '.join(without)} (import footage for them, or delete them)")
+    if len(cams) < 2:
+        raise UserError(f"tracking needs at least two cameras with footage; the scene has {len(cams)}")
+    if frame_end < frame_start:
+        raise UserError(f"empty frame range {frame_start}-{frame_end}")
+    try:
+        bone_map = load_bone_map(bpy.path.abspath(bone_map_path)) if bone_map_path else None
+        subject = build_subject_chain(read_armature(arm), bone_map=bone_map)
+        mesh = read_skinned_mesh(body, arm)
+        skin = subject_skin(subject, mesh)
+        check_writable(arm, written_bones(subject))
+    except (RigError, ValueError) as exc:
+        raise UserError(str(exc)) from None
+    cameras = [camera_from_object(o) for o in cams]
+    sources = []
+    try:
+        for obj in cams:
+            src = open_source(obj[PROP_FOOTAGE], offset=int(obj.get(PROP_OFFSET, 0)))
+            sources.append(src)
+            first, last = src.take_frame_range
+            if frame_start < first or frame_end > last:
+                raise UserError(f"camera '{obj.name}': footage {Path(src.path).name} covers frames {first}-{last}, "
+                                f"shorter than the frame range {frame_start}-{frame_end}")
+    except FootageError as exc:
+        for src in sources:
+            src.close()
+        raise UserError(str(exc)) from None
+    except UserError:
+        for src in sources:
+            src.close()
+        raise
+    plates = [read_plate(bpy.path.abspath(o[PROP_BACKGROUND]), c) if o.get(PROP_BACKGROUND) else None
+              for o, c in zip(cams, cameras)]
+    model = BodyModel(skin=skin, faces=np.asarray(mesh.triangles), bone_of_joint=dict(subject.roles))
+    return TrackSession(subject=subject, model=model, cameras=cameras, sources=sources, plates=plates,
+                        frames=list(range(frame_start, frame_end + 1)))
