@@ -122,7 +122,8 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
                 settings: TrackerSettings, timer: StageTimer | None = None) -> FrameResult:
     """Track one frame from the predicted pose ``x_pred`` ((P,) pose vector)."""
     timer = timer or StageTimer()
-    t0 = time.perf_counter() - sum(timer.seconds.values())  # include reading / initialisation
+    # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
+    t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
     weights = prior_weights(model, settings)
     prior = TemporalPrior(pose=x_pred.copy(), weights=weights) if np.any(weights > 0) else None
     x = x_pred.copy()

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..kinematics.chain import ChainPose, KinematicChain
+from ..cloth.mesh_distance import orient_outward
 from ..kinematics.skinning import Skin
 from ..silhouette import SilhouetteRenderer
 
@@ -17,7 +18,8 @@ class BodyModel:
 
     Attributes:
         skin: the body's vertices bound to ``skin.chain`` (rest positions, world metres).
-        faces: (M, 3) triangles over the skin's vertices.
+        faces: (M, 3) triangles over the skin's vertices (re-wound consistently outwards on construction;
+            ``faces_flipped`` counts the triangles that were turned).
         bone_of_joint: chain joint name -> the armature bone it drives (for baking).
     """
 
@@ -27,7 +29,8 @@ class BodyModel:
     renderer: SilhouetteRenderer = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.faces = np.asarray(self.faces, dtype=np.int64)
+        # rims and back-face culling need outward normals; user meshes are often wound inconsistently
+        self.faces, self.faces_flipped = orient_outward(self.skin.rest_vertices, np.asarray(self.faces, dtype=np.int64))
         # masks and rims of the posed body; the edge topology is built once here
         self.renderer = SilhouetteRenderer(self.faces, self.skin.n_vertices, rim_tolerance=0.75, cull_backfaces=True,
                                            name=self.skin.name)

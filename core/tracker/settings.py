@@ -27,7 +27,8 @@ class TrackerSettings:
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.
         headings: initial headings tried on the first frame, degrees.
-        initial_samples, initial_spread_deg: joint samples around the best heading on the first frame.
+        initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
+            start poses at the two best headings.
         lost_iou: a view is counted as lost below this IoU (reported, not fatal).
         seed: seed of the sampling (same seed, same result).
     """
@@ -47,7 +48,7 @@ class TrackerSettings:
     sample_spread_deg: float = 8.0
     sample_spread_m: float = 0.03
     headings: tuple[float, ...] = tuple(range(0, 360, 30))
-    initial_samples: int = 12
-    initial_spread_deg: float = 30.0
+    initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
+    initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
     lost_iou: float = 0.6
     seed: int = 0

@@ -13,7 +13,6 @@ from typing import Callable, Iterator, Sequence
 import numpy as np
 
 from ..camera import Camera
-from ..pose.sampling import best_of_samples
 from .frame import StageTimer, fit_to_targets, silhouette_ious, track_frame
 from .initialise import heading_candidates, silhouette_centre
 from .model import BodyModel
@@ -47,19 +46,48 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
                             "at least two (with background plates, or a start pose) are needed")
     centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
     targets = [views.target_from_mask(m) if m is not None else None for m in masks]
-    def solve(x):
-        return fit_to_targets(model, cameras, targets, x, None, settings, timer)[0]
+    coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
+
+    def solve(x, s=settings):
+        return fit_to_targets(model, cameras, targets, x, None, s, timer)[0]
 
     def error(x):
         return 1.0 - float(np.nanmean(silhouette_ious(model, cameras, targets, x, timer)))
 
-    fits = [solve(x) for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)]
-    best = min(fits, key=error)
-    # the rest pose's straight legs are far from most first frames: sample the joints widely around the best
-    spreads = np.full(model.chain.layout.size, np.deg2rad(settings.initial_spread_deg))
-    spreads[:6] = 0.0
-    return best_of_samples(model.chain, best, solve, error, spreads, settings.initial_samples,
-                           seed=settings.seed).best
+    fits = [solve(x, coarse) for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)]
+    order = np.argsort([error(x) for x in fits])
+    # The rest pose's straight legs are far from most first frames (mid-stride, knees up): try a grid of
+    # hip and knee flexions at the two best headings, refine the best few fully.
+    starts = [leg for i in order[:2] for leg in leg_grid(model.chain, fits[i], settings)]
+    coarse_fits = [solve(x, coarse) for x in starts]
+    best_few = np.argsort([error(x) for x in coarse_fits])[:3]
+    refined = [solve(coarse_fits[i]) for i in best_few]
+    return min(refined, key=error)
+
+
+def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray]:
+    """Start poses with every combination of the grid's hip flexions and knee flexions on both legs.
+
+    Uses the DoF names ``thigh.<side>:0`` (hip flexion) and ``shin.<side>:0`` (knee flexion) of the
+    subject chain; chains without them get ``x`` alone.
+    """
+    lay = chain.layout
+    names = [f"{j}.{s}:0" for s in ("L", "R") for j in ("thigh", "shin")]
+    try:
+        idx = [lay.index(n) for n in names]
+    except Exception:
+        return [x]
+    out = []
+    hips = np.deg2rad(settings.initial_hip_grid_deg)
+    knees = np.deg2rad(settings.initial_knee_grid_deg)
+    for hl in hips:
+        for kl in knees:
+            for hr in hips:
+                for kr in knees:
+                    y = x.copy()
+                    y[idx] = [hl, kl, hr, kr]
+                    out.append(chain.clamp(y))
+    return out
 
 
 def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[int], Sequence[np.ndarray | None]],
@@ -94,5 +122,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
             x_pred = predict(model, history, settings)
             frame_settings = settings
         result = track_frame(model, cameras, images, plates, frame, x_pred, frame_settings, timer)
+        if not history:  # the first frame has no history to lean on: iterate it once more to a steady state
+            result = track_frame(model, cameras, images, plates, frame, result.pose, frame_settings, timer)
         history = (history + [result.pose])[-2:]
         yield result

@@ -85,7 +85,7 @@ def segment_view(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | 
     return target_from_mask(mask)
 
 
-def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: float = 30.0,
+def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: float = 18.0,
                     min_blob_fraction: float = 0.05) -> np.ndarray | None:
     """(H, W) bool pixels that differ from the clean plate by more than ``threshold`` in some channel,
     without specks (3x3 opening) and without blobs smaller than ``min_blob_fraction`` of the largest
