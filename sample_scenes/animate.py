@@ -64,7 +64,7 @@ def _fcurves(obj: bpy.types.Object) -> list:
 
 def add_cloth(skirt: bpy.types.Object, body: bpy.types.Object, frame_start: int, frame_end: int) -> bpy.types.Modifier:
     """Cloth on the skirt (waistband pinned by the 'pin' group), collision on the body."""
-    col = body.modifiers.new("Collision", "COLLISION")
+    body.modifiers.new("Collision", "COLLISION")
     body.collision.thickness_outer = BODY_THICKNESS
     body.collision.damping = 0.5
     body.collision.cloth_friction = 5.0
@@ -79,7 +79,6 @@ def add_cloth(skirt: bpy.types.Object, body: bpy.types.Object, frame_start: int,
     cs.use_self_collision = False
     cloth.point_cache.frame_start = frame_start
     cloth.point_cache.frame_end = frame_end
-    assert col is not None
     return cloth
 
 

@@ -160,7 +160,8 @@ def generate_take(out: Path | str, settings: TakeSettings = TakeSettings(), over
 
         views = make_views(cameras, scene)
         renderer = Renderer(scene)
-        png = [cv2.IMWRITE_PNG_COMPRESSION, int(settings.png_compression)]
+        png = [cv2.IMWRITE_PNG_COMPRESSION, int(settings.png_compression),
+               cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_FILTERED]
         try:
             (tmp / "background").mkdir()
             hidden = [o for o in (subject.body, subject.skirt) if o is not None]
@@ -218,3 +219,12 @@ def generate_tiny_take(out: Path | str, motion: str = "dance", frames: int = 4, 
     return generate_take(out, TakeSettings(motion=motion, frames=frames, size=size, skirt=skirt, noise=noise,
                                            distortion=distortion, preroll=preroll), overwrite=overwrite,
                          progress=progress)
+
+
+DEMO_DIR = Path(__file__).resolve().parent / "demo_take"
+DEMO_SETTINGS = TakeSettings(motion="walk", frames=60, size=(640, 480), skirt=True, preroll=24, png_compression=9)
+
+
+def generate_demo_take(out: Path | str = DEMO_DIR, progress: Callable[[str], None] = print) -> Path:
+    """The committed sample ``sample_scenes/demo_take``: one 1 s walk cycle, 4 cameras, 640x480, skirt (~14 MB)."""
+    return generate_take(out, DEMO_SETTINGS, overwrite=True, progress=progress)

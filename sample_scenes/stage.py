@@ -17,14 +17,15 @@ LIGHT_DIRECTION = (0.45, 0.35, 0.82)  # towards the light, Blender world axes
 SHADOW_INTENSITY = 0.55
 
 
-def _texture(name: str, size: int, base: tuple[float, float, float], tile: int, seed: int) -> bpy.types.Image:
+def _texture(name: str, size: int, base: tuple[float, float, float], tile: int, seed: int,
+             variation: float) -> bpy.types.Image:
     """A packed RGBA image: square tiles with darker joints and per-tile brightness (no per-pixel grain,
     which would only bloat the footage PNGs)."""
     rng = np.random.default_rng(seed)
     yy, xx = np.mgrid[0:size, 0:size]
     tiles = (size // tile) ** 2
     tile_id = (yy // tile) * (size // tile) + xx // tile
-    shade = 1.0 + 0.05 * rng.standard_normal(tiles)[tile_id]
+    shade = 1.0 + variation * rng.standard_normal(tiles)[tile_id]
     joint = ((xx % tile) < 3) | ((yy % tile) < 3)
     value = shade * np.where(joint, 0.85, 1.0)
     rgba = np.ones((size, size, 4), dtype=np.float32)
@@ -67,8 +68,8 @@ def build_stage(scene: bpy.types.Scene, room_half: float = 6.0, wall_height: flo
     """Floor (z = 0) and four walls at +-room_half metres, in their own collection."""
     coll = bpy.data.collections.new(STAGE_COLLECTION)
     scene.collection.children.link(coll)
-    floor_mat = _textured_material("floor", _texture("floor_texture", 512, FLOOR_RGB, 128, 1))
-    wall_mat = _textured_material("wall", _texture("wall_texture", 512, WALL_RGB, 256, 2))
+    floor_mat = _textured_material("floor", _texture("floor_texture", 512, FLOOR_RGB, 128, 1, 0.05))
+    wall_mat = _textured_material("wall", _texture("wall_texture", 512, WALL_RGB, 256, 2, 0.03))
     r, H = room_half, wall_height
     _quad("floor", np.array([[-r, -r, 0], [r, -r, 0], [r, r, 0], [-r, r, 0]], float), (r, r), floor_mat, coll)
     walls = [((-r, r), (r, r)), ((r, r), (r, -r)), ((r, -r), (-r, -r)), ((-r, -r), (-r, r))]

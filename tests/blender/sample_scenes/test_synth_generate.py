@@ -108,3 +108,23 @@ class TestGenerateTake:
             generate_take(tmp_path / "take", TakeSettings(motion="walk", frames=1, size=(32, 24), skirt=False,
                                                           preroll=2), progress=lambda _m: None)
         assert list(tmp_path.iterdir()) == []
+
+
+class TestBvhTake:
+    def test_retargeted_xia_walk_has_gait_shaped_knee_curves(self, tmp_path: Path, shared_data: Path):
+        from scipy.signal import find_peaks
+
+        bvh = shared_data / "mocap" / "xia_neutral_01_000.bvh"  # 327 frames at 120 fps: 164 at 60 fps
+        out = generate_take(tmp_path / "xia", TakeSettings(motion=f"bvh:{bvh}", frames=240, size=(32, 24),
+                                                           skirt=False, preroll=4), progress=lambda _m: None)
+        frames, a = read_angles_csv(out / "truth" / "angles.csv")
+        assert frames.size == 164
+        for side in ("L", "R"):
+            knee = a[f"knee_flexion_{side}"]
+            swing, _ = find_peaks(knee, height=40.0, distance=30)
+            assert len(swing) >= 2 and np.all((knee[swing] > 50.0) & (knee[swing] < 75.0)), (side, knee[swing])
+            for p, q in zip(swing, swing[1:]):
+                between, _ = find_peaks(knee[p:q], prominence=3.0)
+                # exactly one loading-response peak between swings: two peaks per gait cycle
+                assert between.size == 1 and 5.0 < knee[p + between[0]] < 30.0, (side, knee[p:q][between])
+                assert 0.8 < (q - p) / 60.0 < 1.6
