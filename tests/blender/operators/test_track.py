@@ -1,0 +1,127 @@
+"""operators/track.py: tracking a generated take bakes keyframes; cancel, re-run and bad input."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+from drapecap.cli.track import prepare_scene, resolve_inputs  # noqa: E402
+from drapecap.core.take import read_angles_csv  # noqa: E402
+from drapecap.core.tracker.metrics import angle_errors, chain_angles_deg  # noqa: E402
+from drapecap.operators.rig_data import load_subject, read_chain_pose  # noqa: E402
+
+from ..conftest import scene_snapshot  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def walk_take(tmp_path_factory, registered):
+    """3 frames of the procedural walk without skirt, 320x240, lens distortion on."""
+    from drapecap.sample_scenes import generate_tiny_take
+
+    return generate_tiny_take(tmp_path_factory.mktemp("track") / "walk", motion="walk", frames=3, size=(320, 240),
+                              skirt=False, distortion=True, preroll=12)
+
+
+def prepared(take):
+    spec = resolve_inputs(argparse.Namespace(take=str(take)))
+    a, b = prepare_scene(spec)
+    return spec, a, b
+
+
+def fcurves(obj):
+    action = obj.animation_data.action
+    if hasattr(action, "fcurves"):
+        return list(action.fcurves)
+    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+
+
+def keys_by_curve(obj) -> dict[str, list[float]]:
+    return {f"{fc.data_path}[{fc.array_index}]": [k.co[0] for k in fc.keyframe_points] for fc in fcurves(obj)}
+
+
+class TestTrackOperator:
+    def test_tracks_and_bakes_keyframes(self, walk_take):
+        spec, a, b = prepared(walk_take)
+        arm = bpy.data.objects[spec["armature"]]
+        assert bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"]) == {"FINISHED"}
+        keys = keys_by_curve(arm)
+        frames = list(range(a, b + 1))
+        assert any(p.startswith('pose.bones["thigh.L"].rotation') for p in keys)
+        assert all(v == frames for v in keys.values()), keys
+        assert keys['["drapecap_confidence"][0]'] == frames
+        subject, _ = load_subject(arm)
+        poses = np.array([read_chain_pose(arm, subject, frame=f) for f in frames])
+        tf, truth = read_angles_csv(spec["truth_angles"])
+        rows = np.searchsorted(tf, frames)
+        err = angle_errors(chain_angles_deg(subject, poses), {k: v[rows] for k, v in truth.items()})
+        knee = np.concatenate([err["knee_flexion_L"], err["knee_flexion_R"]])
+        print("knee errors (deg) read back from the keyed armature:", np.round(knee, 2))
+        assert knee.mean() < 5.0
+
+    def test_rerun_replaces_keys(self, walk_take):
+        spec, a, b = prepared(walk_take)
+        arm = bpy.data.objects[spec["armature"]]
+        args = dict(armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=a + 1, icp_iterations=2)
+        bpy.ops.drapecap.track(**args)
+        first = keys_by_curve(arm)
+        bpy.ops.drapecap.track(**args)
+        assert keys_by_curve(arm) == first
+        assert all(v == [a, a + 1] for v in first.values())
+
+    def test_cancel_keeps_tracked_frames(self, walk_take, monkeypatch):
+        import drapecap.operators.track as track_module
+
+        real = track_module.track
+
+        def one_then_escape(*args, **kwargs):
+            gen = real(*args, **kwargs)
+            yield next(gen)
+            raise KeyboardInterrupt  # what ESC amounts to: the loop stops between frames
+
+        monkeypatch.setattr(track_module, "track", one_then_escape)
+        spec, a, b = prepared(walk_take)
+        arm = bpy.data.objects[spec["armature"]]
+        result = bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], icp_iterations=2)
+        assert result == {"CANCELLED"}
+        assert all(v == [a] for v in keys_by_curve(arm).values())
+
+
+class TestTrackBadInput:
+    def test_footage_shorter_than_range(self, walk_take):
+        spec, a, b = prepared(walk_take)
+        before = scene_snapshot()
+        with pytest.raises(RuntimeError, match=r"covers frames .* shorter than the frame range"):
+            bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=b + 5)
+        assert scene_snapshot() == before
+        assert bpy.data.objects[spec["armature"]].animation_data is None
+
+    def test_rig_without_legs(self, walk_take):
+        spec, a, b = prepared(walk_take)
+        arm_data = bpy.data.armatures.new("no_legs")
+        arm = bpy.data.objects.new("no_legs", arm_data)
+        bpy.context.scene.collection.objects.link(arm)
+        bpy.context.view_layer.objects.active = arm
+        bpy.ops.object.mode_set(mode="EDIT")
+        for name, z in (("hips", 1.0), ("spine", 1.2)):
+            bone = arm_data.edit_bones.new(name)
+            bone.head, bone.tail = (0, 0, z), (0, 0, z + 0.2)
+        bpy.ops.object.mode_set(mode="OBJECT")
+        before = scene_snapshot()
+        with pytest.raises(RuntimeError, match="thigh"):
+            bpy.ops.drapecap.track(armature="no_legs", body=spec["body"])
+        assert scene_snapshot() == before
+
+    def test_body_not_skinned(self, walk_take):
+        spec, a, b = prepared(walk_take)
+        mesh = bpy.data.meshes.new("loose")
+        mesh.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0)], [], [(0, 1, 2)])
+        obj = bpy.data.objects.new("loose", mesh)
+        bpy.context.scene.collection.objects.link(obj)
+        before = scene_snapshot()
+        with pytest.raises(RuntimeError, match="loose"):
+            bpy.ops.drapecap.track(armature=spec["armature"], body="loose")
+        assert scene_snapshot() == before
