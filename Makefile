@@ -39,7 +39,7 @@ demo: venv
 	$(PY) -m drapecap demo --out $(DEMO_OUT)
 
 clean:
-	rm -rf $(VENV) build dist out
+	rm -rf $(VENV) $(VENV313) build dist out
 
 # --- Installable extension (docs/install.md): one zip per platform with bundled scipy/OpenCV wheels. ---
 # Wheels are downloaded once into $XDG_CACHE_HOME/drapecap-wheels (or ~/.cache/drapecap-wheels).

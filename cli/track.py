@@ -35,7 +35,8 @@ def _inputs(args: argparse.Namespace) -> dict:
         m = read_manifest(root)
         return {
             "calibration": root / m.calibration, "subject": root / m.subject, "armature": m.armature,
-            "body": m.body, "frames": (m.frame_start, m.frame_end),
+            "body": m.body, "frames": (m.frame_start, m.frame_end), "fps": m.fps, "truth_angles":
+                root / m.truth.angles if m.truth.angles else None,
             "mapping": {cam: str((root / c.footage.format(frame=m.frame_start)).parent) for cam, c in m.cameras.items()},
             # footage files carry the take's frame numbers: the first file is scene frame ``frame_start``
             "offsets": {cam: 1 - m.frame_start for cam in m.cameras},
@@ -50,16 +51,21 @@ def _inputs(args: argparse.Namespace) -> dict:
             "background_dir": bg}
 
 
-def run(args: argparse.Namespace) -> int:
-    import bpy
-
+def resolve_inputs(args: argparse.Namespace) -> dict:
+    """The take folder or explicit arguments, resolved; SystemExit(1) with the reason when invalid."""
     from ..core.take import TakeError
 
     try:
-        spec = _inputs(args)
+        return _inputs(args)
     except TakeError as exc:
         log(f"drapecap track: {exc}")
-        return 1
+        raise SystemExit(1) from None
+
+
+def prepare_scene(spec: dict, frames: str = "") -> tuple[int, int]:
+    """Open the subject, import cameras, footage and plates; returns the frame range to track."""
+    import bpy
+
     open_blend(spec["subject"])
     run_operator(bpy.ops.drapecap.import_cameras, filepath=str(spec["calibration"]))
     if "mapping" in spec:
@@ -69,13 +75,24 @@ def run(args: argparse.Namespace) -> int:
         run_operator(bpy.ops.drapecap.import_footage, directory=spec["directory"])
     _set_backgrounds(spec)
     scene = bpy.context.scene
-    if args.frames:
-        a, b = (int(v) for v in args.frames.split(":"))
+    if spec.get("fps"):
+        scene.render.fps, scene.render.fps_base = max(1, round(spec["fps"])), max(1, round(spec["fps"])) / spec["fps"]
+    if frames:
+        a, b = (int(v) for v in frames.split(":"))
     elif spec["frames"]:
         a, b = spec["frames"]
     else:
         a, b = scene.frame_start, scene.frame_end
     scene.frame_start, scene.frame_end = a, b
+    return a, b
+
+
+def run(args: argparse.Namespace) -> int:
+    import bpy
+
+    spec = resolve_inputs(args)
+    a, b = prepare_scene(spec, args.frames)
+    scene = bpy.context.scene
     start = time.perf_counter()
     log(f"drapecap track: frames {a}-{b}, {len([o for o in scene.objects if o.type == 'CAMERA'])} cameras")
     run_operator(bpy.ops.drapecap.track, armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=b,

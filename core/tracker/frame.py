@@ -82,7 +82,7 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
         iterations += sol.iterations
         step = np.abs(model.chain.local(x, sol.pose)).max()
         x = sol.pose
-        if step < 1e-4:
+        if step < settings.icp_tolerance:
             break
     return x, iterations
 

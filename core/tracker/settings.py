@@ -14,7 +14,9 @@ class TrackerSettings:
 
     Attributes:
         outer_iterations: segmentation <-> pose alternations per frame (paper Fig. 11 loop).
-        icp_iterations: rim/contour correspondence rounds per alternation (§2.4).
+        icp_iterations: rim/contour correspondence rounds per alternation (§2.4), at most.
+        icp_tolerance: the rounds stop when a round changes no pose parameter by more than this
+            (rad, or m for the root translation; 1e-3 = 0.06 deg, 1 mm).
         solver: options of each pose solve (a few linearisations per ICP round suffice).
         segmentation: level-set parameters (§2.2).
         segment: run the level-set segmentation (False: use the background-plate difference only).
@@ -35,7 +37,8 @@ class TrackerSettings:
 
     outer_iterations: int = 2
     icp_iterations: int = 10
-    solver: SolverOptions = field(default_factory=lambda: SolverOptions(max_iterations=4, normalise="pixels"))
+    icp_tolerance: float = 1e-3
+    solver: SolverOptions = field(default_factory=lambda: SolverOptions(max_iterations=2, normalise="pixels"))
     segmentation: LevelSetParams = field(default_factory=LevelSetParams)
     segment: bool = True
     max_points_per_view: int = 400
