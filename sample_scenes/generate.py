@@ -104,7 +104,103 @@ def _save_copy(path: Path) -> None:
     bpy.ops.wm.save_as_mainfile(filepath=str(path), copy=True, compress=True)
 
 
-def generate_take(out: Path | str, settings: TakeSettings = TakeSettings(), overwrite: bool = False,
+def _build_scene(tmp: Path, settings: TakeSettings, full, last: int, cameras: list[Camera], radius: float):
+    """Fresh file: subject (saved as subject.blend in rest pose), animation, cloth, stage, cameras."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    subject = build_subject(settings.body, settings.skirt_spec if settings.skirt else None, scene.collection)
+    _save_copy(tmp / SUBJECT_FILE)
+    scene.render.fps, scene.render.fps_base = int(FPS), 1.0
+    scene.frame_start, scene.frame_end = 1, last
+    keyframe_motion(subject.armature, full, 1)
+    if subject.skirt is not None:
+        add_cloth(subject.skirt, subject.body, 1, last)
+    build_stage(scene, room_half=max(6.0, radius + 2.0))
+    footage_settings(scene)
+    cam_coll = bpy.data.collections.new(CAMERA_COLLECTION)
+    scene.collection.children.link(cam_coll)
+    for cam in cameras:
+        create_camera_object(cam, cam_coll, scene, source=CALIBRATION_FILE)
+    return scene, subject
+
+
+def _write_truth(tmp: Path, settings: TakeSettings, scene, subject, first: int, last: int,
+                 progress: Callable[[str], None]) -> None:
+    """Simulate every frame, bake the cloth, write angles.csv, skirt_vertices.npz and truth.blend."""
+    t_sim = time.perf_counter()
+    mats, verts = simulate(scene, subject.armature, subject.skirt, 1, last, first, progress)
+    if subject.skirt is not None:
+        bake_cloth(scene, subject.skirt)
+    progress(f"simulation: {time.perf_counter() - t_sim:.1f} s for {last} frames")
+    frames = np.arange(first, last + 1)
+    (tmp / "truth").mkdir()
+    write_angles_csv(tmp / ANGLES_FILE, frames, FPS, body_angles(mats))
+    if verts is not None:
+        faces = np.array([p.vertices[:] for p in subject.skirt.data.polygons], dtype=np.int32)
+        write_skirt_vertices(tmp / SKIRT_FILE, frames, verts, faces, settings.skirt_spec.rings,
+                             settings.skirt_spec.columns)
+    scene.frame_set(first)
+    _save_copy(tmp / TRUTH_BLEND)
+
+
+def _render_footage(tmp: Path, settings: TakeSettings, scene, subject, cameras: list[Camera], first: int,
+                    last: int, corrupted: set[int], progress: Callable[[str], None]) -> None:
+    """background/<camera>.png (subject hidden) and footage/<camera>/<frame>.png for every take frame."""
+    views = make_views(cameras, scene)
+    renderer = Renderer(scene)
+    png = [cv2.IMWRITE_PNG_COMPRESSION, int(settings.png_compression),
+           cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_FILTERED]
+
+    def write(path: Path, img: np.ndarray) -> None:
+        if not cv2.imwrite(str(path), img, png):
+            raise OSError(f"{path}: could not write the image")
+
+    try:
+        (tmp / "background").mkdir()
+        hidden = [o for o in (subject.body, subject.skirt) if o is not None]
+        for o in hidden:
+            o.hide_render = True
+        scene.frame_set(first)
+        for view in views:
+            write(tmp / "background" / f"{view.camera.name}.png", renderer.render(view))
+        for o in hidden:
+            o.hide_render = False
+        for view in views:
+            (tmp / "footage" / view.camera.name).mkdir(parents=True)
+        t_render = time.perf_counter()
+        n = last - first + 1
+        for k, f in enumerate(range(first, last + 1)):
+            scene.frame_set(f)
+            for i, view in enumerate(views):
+                img = degrade(renderer.render(view), settings.noise, settings.seed, i, f, corrupted)
+                write(tmp / "footage" / view.camera.name / f"{f:06d}.png", img)
+            if k % 10 == 0 or k == n - 1:
+                per = (time.perf_counter() - t_render) / (k + 1)
+                progress(f"rendered frame {f} ({k + 1}/{n}), {per:.2f} s per {len(views)}-view frame")
+    finally:
+        renderer.close()
+        remove_views(views)
+
+
+def _manifest(name: str, settings: TakeSettings, cameras: list[Camera], first: int, last: int, radius: float,
+              corrupted: set[int], seconds: float) -> TakeManifest:
+    synthetic = {"generator": "drapecap.sample_scenes", "motion": settings.motion, "skirt": settings.skirt,
+                 "noise": settings.noise or "none", "distortion": settings.distortion, "seed": settings.seed,
+                 "preroll_frames": settings.preroll, "camera_ring_radius_m": radius,
+                 "corrupt_frames": sorted(corrupted), "generation_seconds": round(seconds, 1),
+                 "anthropometry": {k: float(v) for k, v in asdict(settings.body).items()}}
+    if settings.skirt:
+        synthetic["skirt_spec"] = asdict(settings.skirt_spec)
+    return TakeManifest(
+        name=name, fps=FPS, frame_start=first, frame_end=last, calibration=CALIBRATION_FILE,
+        subject=SUBJECT_FILE, armature=ARMATURE_NAME, body=BODY_NAME, skirt=SKIRT_NAME if settings.skirt else "",
+        cameras={c.name: CameraFootage(footage=f"footage/{c.name}/{FRAME_FIELD}.png",
+                                       background=f"background/{c.name}.png") for c in cameras},
+        truth=TakeTruth(blend=TRUTH_BLEND, angles=ANGLES_FILE, skirt_vertices=SKIRT_FILE if settings.skirt else ""),
+        synthetic=synthetic)
+
+
+def generate_take(out: Path | str, settings: TakeSettings | None = None, overwrite: bool = False,
                   progress: Callable[[str], None] = print) -> Path:
     """Write a take folder at ``out`` (see module docstring); returns its path.
 
@@ -112,100 +208,28 @@ def generate_take(out: Path | str, settings: TakeSettings = TakeSettings(), over
     FileExistsError (``out`` exists and not ``overwrite``) before anything is written.
     """
     t_start = time.perf_counter()
+    settings = settings or TakeSettings()
     settings.check()
     out = Path(out)
     if out.exists() and not overwrite:
         raise FileExistsError(f"{out}: already exists (use overwrite to replace it)")
-    body = settings.body
-    motion = make_motion(settings.motion, settings.frames, body)
-    n, P = motion.n_frames, settings.preroll
+    motion = make_motion(settings.motion, settings.frames, settings.body)
+    n = motion.n_frames
     if n < settings.frames:
         progress(f"note: the motion has only {n} frames at {FPS:g} fps (asked for {settings.frames})")
-    full = with_preroll(motion, P, body)
-    first, last = P + 1, P + n
+    full = with_preroll(motion, settings.preroll, settings.body)
+    first, last = settings.preroll + 1, settings.preroll + n
     cameras, radius = _fit_cameras(settings, full)
-    progress(f"cameras: ring of radius {radius:.1f} m, {settings.size[0]}x{settings.size[1]}"
-             f"{' with distortion' if settings.distortion else ''}")
     w, h = settings.size
+    progress(f"cameras: ring of radius {radius:.1f} m, {w}x{h}{' with distortion' if settings.distortion else ''}")
+    corrupted = set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise == "corrupt" else set()
     with atomic_directory(out, overwrite=overwrite) as tmp:
-        bpy.ops.wm.read_factory_settings(use_empty=True)
-        scene = bpy.context.scene
-        subject = build_subject(body, settings.skirt_spec if settings.skirt else None, scene.collection)
-        _save_copy(tmp / SUBJECT_FILE)
-        scene.render.fps, scene.render.fps_base = int(FPS), 1.0
-        scene.frame_start, scene.frame_end = 1, last
-        keyframe_motion(subject.armature, full, 1)
-        if subject.skirt is not None:
-            add_cloth(subject.skirt, subject.body, 1, last)
-        stage = build_stage(scene, room_half=max(6.0, radius + 2.0))
-        footage_settings(scene)
-        cam_coll = bpy.data.collections.new(CAMERA_COLLECTION)
-        scene.collection.children.link(cam_coll)
-        for cam in cameras:
-            create_camera_object(cam, cam_coll, scene, source=CALIBRATION_FILE)
-        t_sim = time.perf_counter()
-        mats, verts = simulate(scene, subject.armature, subject.skirt, 1, last, first, progress)
-        if subject.skirt is not None:
-            bake_cloth(scene, subject.skirt)
-        progress(f"simulation: {time.perf_counter() - t_sim:.1f} s for {last} frames")
-        frames = np.arange(first, last + 1)
-        (tmp / "truth").mkdir()
-        write_angles_csv(tmp / ANGLES_FILE, frames, FPS, body_angles(mats))
-        if verts is not None:
-            faces = np.array([p.vertices[:] for p in subject.skirt.data.polygons], dtype=np.int32)
-            write_skirt_vertices(tmp / SKIRT_FILE, frames, verts, faces, settings.skirt_spec.rings,
-                                 settings.skirt_spec.columns)
-        scene.frame_set(first)
-        _save_copy(tmp / TRUTH_BLEND)
-
-        views = make_views(cameras, scene)
-        renderer = Renderer(scene)
-        png = [cv2.IMWRITE_PNG_COMPRESSION, int(settings.png_compression),
-               cv2.IMWRITE_PNG_STRATEGY, cv2.IMWRITE_PNG_STRATEGY_FILTERED]
-        try:
-            (tmp / "background").mkdir()
-            hidden = [o for o in (subject.body, subject.skirt) if o is not None]
-            for o in hidden:
-                o.hide_render = True
-            for view in views:
-                cv2.imwrite(str(tmp / "background" / f"{view.camera.name}.png"), renderer.render(view), png)
-            for o in hidden:
-                o.hide_render = False
-            corrupted = set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise == "corrupt" else set()
-            for view in views:
-                (tmp / "footage" / view.camera.name).mkdir(parents=True)
-            t_render = time.perf_counter()
-            for k, f in enumerate(frames):
-                scene.frame_set(int(f))
-                for i, view in enumerate(views):
-                    img = degrade(renderer.render(view), settings.noise, settings.seed, i, int(f), corrupted)
-                    path = tmp / "footage" / view.camera.name / f"{int(f):06d}.png"
-                    if not cv2.imwrite(str(path), img, png):
-                        raise OSError(f"{path}: could not write the footage image")
-                if k % 10 == 0 or k == n - 1:
-                    per = (time.perf_counter() - t_render) / (k + 1)
-                    progress(f"rendered frame {f} ({k + 1}/{n}), {per:.2f} s per 4-view frame, "
-                             f"{time.perf_counter() - t_start:.0f} s elapsed")
-        finally:
-            renderer.close()
-            remove_views(views)
+        scene, subject = _build_scene(tmp, settings, full, last, cameras, radius)
+        _write_truth(tmp, settings, scene, subject, first, last, progress)
+        _render_footage(tmp, settings, scene, subject, cameras, first, last, corrupted, progress)
         export_pose2sim(cameras, tmp / CALIBRATION_FILE)
-        elapsed = time.perf_counter() - t_start
-        synthetic = {"generator": "drapecap.sample_scenes", "motion": settings.motion, "skirt": settings.skirt,
-                     "noise": settings.noise or "none", "distortion": settings.distortion, "seed": settings.seed,
-                     "preroll_frames": P, "camera_ring_radius_m": radius,
-                     "corrupt_frames": sorted(corrupted), "generation_seconds": round(elapsed, 1),
-                     "anthropometry": {k: float(v) for k, v in asdict(body).items()}}
-        if settings.skirt:
-            synthetic["skirt_spec"] = asdict(settings.skirt_spec)
-        manifest = TakeManifest(
-            name=out.name, fps=FPS, frame_start=first, frame_end=last, calibration=CALIBRATION_FILE,
-            subject=SUBJECT_FILE, armature=ARMATURE_NAME, body=BODY_NAME,
-            skirt=SKIRT_NAME if settings.skirt else "",
-            cameras={c.name: CameraFootage(footage=f"footage/{c.name}/{FRAME_FIELD}.png",
-                                           background=f"background/{c.name}.png") for c in cameras},
-            truth=TakeTruth(blend=TRUTH_BLEND, angles=ANGLES_FILE, skirt_vertices=SKIRT_FILE if settings.skirt else ""),
-            synthetic=synthetic)
+        manifest = _manifest(out.name, settings, cameras, first, last, radius, corrupted,
+                             time.perf_counter() - t_start)
         write_text_atomic(tmp / TAKE_FILE, dumps_manifest(manifest))
     progress(f"take written to {out} in {time.perf_counter() - t_start:.1f} s ({n} frames x {len(cameras)} cameras, "
              f"{w}x{h})")
