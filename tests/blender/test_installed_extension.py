@@ -33,7 +33,7 @@ PROBE_TIMEOUT_S = 240
 
 PROBE = textwrap.dedent('''
     import json, os, sys, traceback
-    site_dir, zip_path, calibration, report_path = sys.argv[1:5]
+    site_dir, zip_path, calibration, report_path, take = sys.argv[1:6]
     sys.path.insert(0, site_dir)
     report = {"sys_path": list(sys.path)}
 
@@ -90,6 +90,23 @@ PROBE = textwrap.dedent('''
             enabled = state()
             result, cams = import_cameras()
             report["cycles"].append({"disabled": disabled, "enabled": enabled, "import": result, "n_cameras": len(cams)})
+
+        # track two frames of a tiny synthetic take with the installed copy's command-line helpers
+        import argparse, importlib
+        track_cli = importlib.import_module(module + ".cli.track")
+        report["track_module"] = track_cli.__file__
+        spec = track_cli.resolve_inputs(argparse.Namespace(take=take))
+        a, b = track_cli.prepare_scene(spec, "")
+        result = bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], frame_start=a,
+                                        frame_end=a + 1, icp_iterations=2)
+        arm = bpy.data.objects[spec["armature"]]
+        confidence = []
+        for f in (a, a + 1):
+            bpy.context.scene.frame_set(f)
+            confidence.append(float(arm["drapecap_confidence"]))
+        report["track"] = {"result": sorted(result), "frames": [a, a + 1], "confidence": confidence,
+                           "thigh_rotated": any(abs(v) > 1e-6 for v in arm.pose.bones["thigh.L"].matrix_basis.to_euler())}
+        report["modules_after_tracking"] = {m: sys.modules[m].__file__ for m in ("scipy", "cv2")}
     except Exception:
         report["error"] = traceback.format_exc()
     save()
@@ -120,7 +137,16 @@ def probe_site(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def installed(linux_zip, probe_site, shared_data, tmp_path_factory) -> dict:
+def tiny_take(tmp_path_factory) -> Path:
+    """Two frames of a walk without skirt, 160x120 (generated with this checkout's sample_scenes)."""
+    from drapecap.sample_scenes import generate_tiny_take
+
+    return generate_tiny_take(tmp_path_factory.mktemp("take") / "walk", motion="walk", frames=2, size=(160, 120),
+                              skirt=False, distortion=False, preroll=6)
+
+
+@pytest.fixture(scope="module")
+def installed(linux_zip, probe_site, shared_data, tiny_take, tmp_path_factory) -> dict:
     """The probe's report, plus ``resources`` (the temporary BLENDER_USER_RESOURCES)."""
     tmp = tmp_path_factory.mktemp("installed")
     resources, script, report_path = tmp / "resources", tmp / "probe.py", tmp / "report.json"
@@ -129,7 +155,7 @@ def installed(linux_zip, probe_site, shared_data, tmp_path_factory) -> dict:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("BLENDER_", "PYTHON"))}
     env["BLENDER_USER_RESOURCES"] = str(resources)
     cmd = [sys.executable, "-I", "-S", str(script), str(probe_site), str(linux_zip),
-           str(shared_data / CALIBRATION), str(report_path)]
+           str(shared_data / CALIBRATION), str(report_path), str(tiny_take)]
     run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=PROBE_TIMEOUT_S)
     assert report_path.is_file(), f"probe wrote no report (exit {run.returncode}):\n{run.stdout}\n{run.stderr}"
     report = json.loads(report_path.read_text())
@@ -231,10 +257,14 @@ class TestImportCameras:
 
 
 class TestTracking:
-    def test_tracks_a_tiny_synthetic_take(self):
-        # TODO(issue 7): from the installed copy, track a few frames of a tiny synthetic take once the
-        # tracker operator exists (core/tracker is not wired to an operator yet). Not faked here.
-        pytest.skip("TODO(issue 7): no tracking operator yet; tracking from the installed copy is untested")
+    def test_tracks_a_tiny_synthetic_take(self, installed):
+        track = installed["track"]
+        assert track["result"] == ["FINISHED"]
+        assert Path(installed["track_module"]).is_relative_to(Path(installed["resources"]))
+        assert all(0.0 <= c <= 1.0 for c in track["confidence"]) and track["thigh_rotated"]
+        site = Path(installed["resources"]) / "extensions" / ".local"
+        for name, path in installed["modules_after_tracking"].items():
+            assert Path(path).is_relative_to(site), f"{name} from {path}"
 
 
 class TestDisableEnable:
