@@ -106,7 +106,7 @@ def _save_copy(path: Path) -> None:
 
 def _build_scene(tmp: Path, settings: TakeSettings, full, last: int, cameras: list[Camera], radius: float):
     """Fresh file: subject (saved as subject.blend in rest pose), animation, cloth, stage, cameras."""
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)  # keeps add-ons and preferences
     scene = bpy.context.scene
     subject = build_subject(settings.body, settings.skirt_spec if settings.skirt else None, scene.collection)
     _save_copy(tmp / SUBJECT_FILE)
