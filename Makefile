@@ -3,7 +3,6 @@ PYTHON ?= python3.11
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
-BLENDER_EXT = $(shell $(PY) -c 'import pathlib, bpy; print(next(pathlib.Path(bpy.__file__).parent.glob("*/scripts/addons_core/bl_pkg/cli/blender_ext.py")))' 2>/dev/null)
 DEMO_OUT ?= out/demo
 
 .PHONY: all venv link test test-core test-blender demo validate clean
@@ -32,8 +31,10 @@ test-core: venv
 test-blender: venv
 	$(PY) -m pytest -q tests/blender
 
+# Blender's own extension CLI, bundled with the bpy module (found without importing bpy).
 validate: venv
-	$(PY) "$(BLENDER_EXT)" validate .
+	ext="$$($(PY) -c 'from drapecap.packaging.extension_cli import blender_ext_path; print(blender_ext_path())')" && \
+	  test -f "$$ext" && $(PY) "$$ext" validate .
 
 demo: venv
 	$(PY) -m drapecap demo --out $(DEMO_OUT)
