@@ -6,7 +6,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .runs import consecutive_runs
-from .zero_phase import DEFAULT_ORDER, FilterError, zero_phase_lowpass
+from .zero_phase import DEFAULT_ORDER, FilterError, min_run_length, zero_phase_lowpass
 
 
 def sign_continuous(q: np.ndarray, frames: np.ndarray | None = None) -> np.ndarray:
@@ -25,16 +25,24 @@ def sign_continuous(q: np.ndarray, frames: np.ndarray | None = None) -> np.ndarr
 
 def filter_quaternions(q: np.ndarray, frames: np.ndarray, fps: float, cutoff_hz: float,
                        order: int = DEFAULT_ORDER) -> np.ndarray:
-    """(F, 4) unit quaternions (any component order) low-passed as a unit: sign-continuous, filtered, renormalised."""
+    """(F, 4) quaternions (any component order) low-passed as a unit, run by run.
+
+    Each run long enough to filter is normalised, made sign-continuous, filtered and renormalised;
+    shorter runs (``min_run_length``) are returned exactly as given.
+    """
     q = np.asarray(q, dtype=np.float64)
     if q.ndim != 2 or q.shape[1] != 4:
         raise FilterError(f"quaternions must have shape (F, 4), got {q.shape}")
     norms = np.linalg.norm(q, axis=1)
     if np.any(norms < 1e-9):
         raise FilterError(f"zero quaternion at sample {int(np.argmax(norms < 1e-9))}")
-    qc = sign_continuous(q / norms[:, None], frames)
-    out = zero_phase_lowpass(qc, frames, fps, cutoff_hz, order)
-    return out / np.linalg.norm(out, axis=1, keepdims=True)
+    out = q.copy()
+    for run in consecutive_runs(frames):
+        if run.stop - run.start >= min_run_length(order):
+            qc = sign_continuous(q[run] / norms[run, None])
+            y = zero_phase_lowpass(qc, np.asarray(frames)[run], fps, cutoff_hz, order)
+            out[run] = y / np.linalg.norm(y, axis=1, keepdims=True)
+    return out
 
 
 def filter_axis_angles(aa: np.ndarray, frames: np.ndarray, fps: float, cutoff_hz: float,
@@ -51,4 +59,8 @@ def filter_axis_angles(aa: np.ndarray, frames: np.ndarray, fps: float, cutoff_hz
     rv = filtered.as_rotvec()
     angle = np.linalg.norm(rv, axis=1)
     out_axis = np.where(angle[:, None] > 1e-12, rv / np.where(angle > 1e-12, angle, 1.0)[:, None], aa[:, 1:])
-    return np.column_stack([angle, out_axis])
+    out = np.column_stack([angle, out_axis])
+    for run in consecutive_runs(frames):
+        if run.stop - run.start < min_run_length(order):
+            out[run] = aa[run]
+    return out

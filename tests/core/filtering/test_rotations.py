@@ -57,6 +57,15 @@ class TestFilterQuaternions:
         after = np.degrees((Rotation.from_quat(out) * r.inv()).magnitude()).mean()
         assert after < 0.5 * before
 
+    def test_short_run_returned_exactly(self):
+        q = np.array([[0, 0, 0, 2.0], [0, 0, 0, -1.0], [0.1, 0, 0, 1.0]])
+        assert np.array_equal(filter_quaternions(q, np.arange(3), FPS, CUTOFF), q)
+        long_q = np.vstack([slow_rotation().as_quat() * 1.1, q])
+        frames = np.concatenate([FRAMES, FRAMES[-1] + 10 + np.arange(3)])
+        out = filter_quaternions(long_q, frames, FPS, CUTOFF)
+        assert np.array_equal(out[-3:], q)
+        assert np.allclose(np.linalg.norm(out[:-3], axis=1), 1.0)
+
     def test_bad_shape_and_zero(self):
         with pytest.raises(FilterError, match=r"shape \(F, 4\)"):
             filter_quaternions(np.zeros((3, 3)), np.arange(3), FPS, CUTOFF)
@@ -74,3 +83,7 @@ class TestFilterAxisAngles:
         back = Rotation.from_rotvec(out[:, 1:] * out[:, :1])
         assert np.allclose(np.linalg.norm(out[:, 1:], axis=1), 1.0)
         assert np.degrees((back * r.inv()).magnitude()).max() < 0.5
+
+    def test_short_run_returned_exactly(self):
+        aa = np.array([[0.5, 0, 0, 2.0], [0.6, 0, 0, 1.0]])
+        assert np.array_equal(filter_axis_angles(aa, np.arange(2), FPS, CUTOFF), aa)

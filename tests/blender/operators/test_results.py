@@ -1,0 +1,187 @@
+"""operators/results.py: filter keyed curves in place, BVH round trip keeps knee flexion, angles CSV."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+
+from drapecap.core.filtering import min_run_length  # noqa: E402
+from drapecap.core.take import read_angles_csv  # noqa: E402
+from drapecap.core.tracker.metrics import chain_angles_deg  # noqa: E402
+from drapecap.operators.results import action_fcurves, tracked_frames  # noqa: E402
+from drapecap.operators.rig_data import load_subject, read_chain_pose  # noqa: E402
+from drapecap.operators.track import PROP_CONFIDENCE  # noqa: E402
+
+FIRST, N = 1, 40  # a 40-frame walk keyed on frames 1..40 at 60 fps
+
+
+def keyed_walk(scene, n: int = N) -> bpy.types.Object:
+    """The generator's armature keyed with the procedural walk, with a confidence key on every frame."""
+    from drapecap.sample_scenes.animate import keyframe_motion
+    from drapecap.sample_scenes.anthropometry import Anthropometry
+    from drapecap.sample_scenes.motions import walk
+    from drapecap.sample_scenes.subject import build_armature
+
+    scene.render.fps, scene.render.fps_base = 60, 1.0
+    scene.frame_start, scene.frame_end = FIRST, FIRST + n - 1
+    body = Anthropometry()
+    arm = build_armature(body, scene.collection)
+    keyframe_motion(arm, walk(n, body), FIRST)
+    for f in range(FIRST, FIRST + n):
+        arm[PROP_CONFIDENCE] = 0.5 + 0.01 * f
+        arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=f)
+    return arm
+
+
+def curve_keys(obj) -> dict[str, np.ndarray]:
+    """data_path[index] -> (K, 2) keyframe (frame, value)."""
+    return {f"{fc.data_path}[{fc.array_index}]": np.array([tuple(k.co) for k in fc.keyframe_points])
+            for fc in action_fcurves(obj)}
+
+
+def knee_angles(arm, frames) -> np.ndarray:
+    subject, _ = load_subject(arm)
+    poses = np.array([read_chain_pose(arm, subject, frame=f) for f in frames])
+    a = chain_angles_deg(subject, poses)
+    return np.stack([a["knee_flexion_L"], a["knee_flexion_R"]], axis=1)
+
+
+def add_jitter(arm, seed: int, scale: float) -> None:
+    rng = np.random.default_rng(seed)
+    for fc in action_fcurves(arm):
+        if fc.data_path.startswith("pose.bones") and "rotation" in fc.data_path:
+            for k in fc.keyframe_points:
+                k.co[1] += rng.normal(scale=scale)
+            fc.update()
+
+
+class TestFilterCurves:
+    def test_keeps_frames_and_confidence_and_removes_jitter(self, scene):
+        arm = keyed_walk(scene)
+        frames = list(range(FIRST, FIRST + N))
+        clean = knee_angles(arm, frames)
+        add_jitter(arm, seed=3, scale=0.01)
+        noisy = knee_angles(arm, frames)
+        before = curve_keys(arm)
+        assert bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0) == {"FINISHED"}
+        after = curve_keys(arm)
+        assert after.keys() == before.keys()
+        for path, keys in before.items():
+            assert np.array_equal(after[path][:, 0], keys[:, 0]), path  # same frames, no new keys
+        conf = f'["{PROP_CONFIDENCE}"][0]'
+        assert np.array_equal(after[conf], before[conf])
+        changed = [p for p in before if p != conf and not np.allclose(after[p][:, 1], before[p][:, 1])]
+        assert any("shin.L" in p for p in changed)
+        q = np.stack([after[f'pose.bones["shin.L"].rotation_quaternion[{i}]'][:, 1] for i in range(4)], axis=1)
+        assert np.allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-6)
+        smooth = knee_angles(arm, frames)
+        err_noisy = np.abs(noisy - clean)[5:-5].mean()
+        err_smooth = np.abs(smooth - clean)[5:-5].mean()
+        print(f"knee error vs the clean walk: jittered {err_noisy:.2f} deg, filtered {err_smooth:.2f} deg")
+        assert err_smooth < 0.5 * err_noisy
+
+    def test_gap_splits_runs_and_short_run_is_kept(self, scene):
+        arm = keyed_walk(scene)
+        add_jitter(arm, seed=4, scale=0.01)
+        short = min_run_length() - 1
+        cut = FIRST + N - short  # frames cut-2, cut-1 removed: the last run is one frame too short to filter
+        for fc in action_fcurves(arm):
+            for f in (cut - 1, cut - 2):
+                fc.keyframe_points.remove(next(k for k in fc.keyframe_points if k.co[0] == f))
+        before = curve_keys(arm)
+        bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0)
+        after = curve_keys(arm)
+        for path, keys in before.items():
+            assert np.array_equal(after[path][:, 0], keys[:, 0])
+            tail = keys[:, 0] >= cut
+            assert np.count_nonzero(tail) == short
+            assert np.array_equal(after[path][tail], keys[tail]), path
+        path = 'pose.bones["thigh.L"].rotation_quaternion[1]'
+        assert not np.allclose(after[path][:10, 1], before[path][:10, 1])
+
+    def test_bad_input(self, scene):
+        arm = keyed_walk(scene, n=5)
+        before = curve_keys(arm)
+        with pytest.raises(RuntimeError, match="Nyquist"):
+            bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=40.0)
+        with pytest.raises(RuntimeError, match="no object named 'nope'"):
+            bpy.ops.drapecap.filter_curves(armature="nope", cutoff_hz=6.0)
+        empty = bpy.data.objects.new("bare", bpy.data.armatures.new("bare"))
+        scene.collection.objects.link(empty)
+        with pytest.raises(RuntimeError, match="'bare' has no keyed pose-bone"):
+            bpy.ops.drapecap.filter_curves(armature="bare", cutoff_hz=6.0)
+        fc = next(fc for fc in action_fcurves(arm) if fc.data_path == 'pose.bones["shin.R"].rotation_quaternion'
+                  and fc.array_index == 2)
+        fc.keyframe_points.remove(fc.keyframe_points[1])
+        with pytest.raises(RuntimeError, match=r"bone 'shin.R', rotation_quaternion: .*different frames"):
+            bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0)
+        after = curve_keys(arm)
+        assert all(np.array_equal(after[p], before[p]) for p in after if "shin.R" not in p)
+
+
+class TestExportBvh:
+    def test_round_trip_keeps_knee_flexion(self, scene, tmp_path):
+        arm = keyed_walk(scene, n=20)
+        frames = list(range(FIRST, FIRST + 20))
+        original = knee_angles(arm, frames)
+        path = tmp_path / "walk.bvh"
+        assert bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path)) == {"FINISHED"}
+        assert path.is_file() and not list(tmp_path.glob(".partial-*"))
+        names = set(bpy.data.objects.keys())
+        bpy.ops.import_anim.bvh(filepath=str(path), frame_start=FIRST, axis_forward="Y", axis_up="Z",
+                                rotate_mode="NATIVE")
+        (imported,) = [bpy.data.objects[n] for n in set(bpy.data.objects.keys()) - names]
+        assert imported.type == "ARMATURE" and imported is not arm
+        back = knee_angles(imported, frames)
+        err = np.abs(back - original)
+        print(f"BVH round trip knee flexion error: max {err.max():.4f} deg over {len(frames)} frames")
+        assert np.ptp(original) > 30.0  # the walk really bends the knees
+        assert err.max() < 0.5
+
+    def test_frame_range_and_bad_path(self, scene, tmp_path):
+        arm = keyed_walk(scene, n=6)
+        path = tmp_path / "part.bvh"
+        bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path), frame_start=2, frame_end=4)
+        text = path.read_text()
+        assert "Frames: 3" in text
+        with pytest.raises(RuntimeError, match="does not exist"):
+            bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(tmp_path / "no" / "x.bvh"))
+        with pytest.raises(RuntimeError, match="is empty"):
+            bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path), frame_start=5, frame_end=3)
+
+
+class TestExportAnglesCsv:
+    def test_writes_tracked_frames_only(self, scene, tmp_path):
+        arm = keyed_walk(scene, n=8)
+        fc = next(fc for fc in action_fcurves(arm) if fc.data_path == f'["{PROP_CONFIDENCE}"]')
+        fc.keyframe_points.remove(next(k for k in fc.keyframe_points if k.co[0] == 4))  # frame 4 not tracked
+        frames = tracked_frames(arm)
+        assert frames == [1, 2, 3, 5, 6, 7, 8]
+        path = tmp_path / "angles.csv"
+        assert bpy.ops.drapecap.export_angles_csv(armature=arm.name, filepath=str(path)) == {"FINISHED"}
+        got_frames, cols = read_angles_csv(path)
+        assert got_frames.tolist() == frames
+        assert np.allclose(cols["time_s"], (np.array(frames) - 1) / 60.0)
+        want = knee_angles(arm, frames)
+        assert np.allclose(cols["knee_flexion_L"], want[:, 0], atol=1e-9)
+        assert np.all(np.isnan(cols["knee_adduction_L"]))
+        head = np.array([read_pelvis_head(arm, f) for f in frames])
+        assert np.allclose(np.stack([cols["pelvis_x"], cols["pelvis_y"], cols["pelvis_z"]], 1), head, atol=1e-6)
+
+    def test_needs_tracked_frames(self, scene, tmp_path):
+        from drapecap.sample_scenes.anthropometry import Anthropometry
+        from drapecap.sample_scenes.subject import build_armature
+
+        arm = build_armature(Anthropometry(), scene.collection)
+        with pytest.raises(RuntimeError, match="has no tracked frames"):
+            bpy.ops.drapecap.export_angles_csv(armature=arm.name, filepath=str(tmp_path / "a.csv"))
+        assert not (tmp_path / "a.csv").exists()
+
+
+def read_pelvis_head(arm, frame: int) -> np.ndarray:
+    bpy.context.scene.frame_set(frame)
+    ev = arm.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    M = np.array(ev.matrix_world) @ np.array(ev.pose.bones["pelvis"].matrix)
+    return M[:3, 3]
