@@ -13,6 +13,7 @@ _MODULES = (
     "operators.import_cameras",
     "operators.import_footage",
     "operators.track",
+    "operators.results",
     "addon.cli_command",
     "addon.panels",
 )
