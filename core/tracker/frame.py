@@ -45,7 +45,7 @@ class StageTimer:
 def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
     """(P,) temporal-prior weights in the solver's increment parametrisation."""
     w = np.full(model.chain.layout.size, settings.prior_angle_weight)
-    w[:3] = settings.prior_angle_weight
+    w[:3] = settings.prior_root_rotation_weight
     w[3:6] = settings.prior_root_weight
     return w
 

@@ -22,9 +22,10 @@ class TrackerSettings:
         segment: run the level-set segmentation (False: use the background-plate difference only).
         max_points_per_view: rim points kept per camera and round (uniformly subsampled).
         symmetric: also match contour points to the nearest model rim point (stops shrinking).
-        prior_angle_weight, prior_root_weight: temporal prior weights pulling unobservable directions
-            towards the prediction, in px^2 per rad^2 (angles, root rotation) and px^2 per m^2 (root
-            translation): the solver's residuals are reprojection distances in pixels.
+        prior_angle_weight, prior_root_rotation_weight, prior_root_weight: temporal prior weights pulling
+            unobservable directions towards the prediction, in px^2 per rad^2 (joint angles, pelvis
+            rotation) and px^2 per m^2 (pelvis translation): the solver's residuals are reprojection
+            distances in pixels.
         velocity_prediction: predict each frame from the last two (constant velocity) rather than the last.
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.
@@ -44,6 +45,7 @@ class TrackerSettings:
     max_points_per_view: int = 400
     symmetric: bool = True
     prior_angle_weight: float = 10.0
+    prior_root_rotation_weight: float = 10.0
     prior_root_weight: float = 10.0
     velocity_prediction: bool = True
     samples: int = 6

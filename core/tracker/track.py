@@ -116,7 +116,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
             x_pred = start_pose.copy() if start_pose is not None else initial_pose(
                 model, cameras, images, plates, settings, timer)
             # a start pose is only a rough guess: no pull towards it, and more time to converge
-            frame_settings = replace(settings, prior_angle_weight=0.0, prior_root_weight=0.0,
+            frame_settings = replace(settings, prior_angle_weight=0.0, prior_root_rotation_weight=0.0, prior_root_weight=0.0,
                                      icp_iterations=3 * settings.icp_iterations)
         else:
             x_pred = predict(model, history, settings)
