@@ -101,6 +101,24 @@ class TestFilterCurves:
         path = 'pose.bones["thigh.L"].rotation_quaternion[1]'
         assert not np.allclose(after[path][:10, 1], before[path][:10, 1])
 
+    def test_euler_curves_filtered_per_channel(self, scene):
+        arm = keyed_walk(scene)
+        pb = arm.pose.bones["thigh.L"]
+        pb.rotation_mode = "XZY"
+        frames = np.arange(FIRST, FIRST + N)
+        clean = 0.5 * np.sin(2 * np.pi * frames / 60.0)  # 1 Hz, rad
+        noisy = clean + np.random.default_rng(5).normal(scale=0.02, size=N)
+        for f, v in zip(frames, noisy):
+            pb.rotation_euler = (v, 0.1, -0.2)
+            pb.keyframe_insert("rotation_euler", frame=int(f))
+        bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0)
+        keys = curve_keys(arm)
+        x = keys['pose.bones["thigh.L"].rotation_euler[0]']
+        assert np.array_equal(x[:, 0], frames)
+        # white noise keeps about sqrt(cut-off / Nyquist) = sqrt(6 / 30) = 0.45 of its amplitude
+        assert np.abs(x[5:-5, 1] - clean[5:-5]).mean() < 0.6 * np.abs(noisy - clean)[5:-5].mean()
+        assert np.allclose(keys['pose.bones["thigh.L"].rotation_euler[1]'][:, 1], 0.1, atol=1e-6)
+
     def test_bad_input(self, scene):
         arm = keyed_walk(scene, n=5)
         before = curve_keys(arm)
@@ -136,7 +154,7 @@ class TestExportBvh:
         assert imported.type == "ARMATURE" and imported is not arm
         back = knee_angles(imported, frames)
         err = np.abs(back - original)
-        print(f"BVH round trip knee flexion error: max {err.max():.4f} deg over {len(frames)} frames")
+        print(f"BVH round trip knee flexion error: max {err.max():.2e} deg over {len(frames)} frames")
         assert np.ptp(original) > 30.0  # the walk really bends the knees
         assert err.max() < 0.5
 
@@ -150,6 +168,47 @@ class TestExportBvh:
             bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(tmp_path / "no" / "x.bvh"))
         with pytest.raises(RuntimeError, match="is empty"):
             bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path), frame_start=5, frame_end=3)
+
+
+@pytest.fixture(scope="module")
+def tracked_take(tmp_path_factory, registered):
+    """3 tracked frames of a tiny synthetic walk (160x120, no skirt): (take spec, first frame, last frame)."""
+    import argparse
+
+    from drapecap.cli.track import prepare_scene, resolve_inputs
+    from drapecap.sample_scenes import generate_tiny_take
+
+    take = generate_tiny_take(tmp_path_factory.mktemp("results") / "walk", motion="walk", frames=3, size=(160, 120),
+                              skirt=False, distortion=False, preroll=6)
+    spec = resolve_inputs(argparse.Namespace(take=str(take)))
+    return spec, prepare_scene
+
+
+class TestTrackedTakeExport:
+    def test_bvh_of_a_tracked_take_keeps_knee_flexion(self, tracked_take, tmp_path):
+        spec, prepare_scene = tracked_take
+        a, b = prepare_scene(spec)
+        assert bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], icp_iterations=2) == {"FINISHED"}
+        arm = bpy.data.objects[spec["armature"]]
+        frames = tracked_frames(arm)
+        assert frames == list(range(a, b + 1))
+        original = knee_angles(arm, frames)
+        path = tmp_path / "tracked.bvh"
+        bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path), frame_start=a, frame_end=b)
+        names = set(bpy.data.objects.keys())
+        bpy.ops.import_anim.bvh(filepath=str(path), frame_start=a, axis_forward="Y", axis_up="Z")
+        (imported,) = [bpy.data.objects[n] for n in set(bpy.data.objects.keys()) - names]
+        err = np.abs(knee_angles(imported, frames) - original)
+        print(f"tracked take, BVH round trip knee flexion error: max {err.max():.2e} deg; knees "
+              f"{np.round(original, 1).tolist()} deg")
+        assert err.max() < 0.5
+        csv = tmp_path / "angles.csv"
+        assert bpy.ops.drapecap.export_angles_csv(armature=arm.name, filepath=str(csv)) == {"FINISHED"}
+        got_frames, cols = read_angles_csv(csv)
+        assert got_frames.tolist() == frames
+        assert np.allclose(cols["knee_flexion_R"], original[:, 1], atol=1e-9)
+        assert bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0) == {"FINISHED"}
+        assert np.allclose(knee_angles(arm, frames), original, atol=1e-9)  # 3 frames: too short, left as they are
 
 
 class TestExportAnglesCsv:
