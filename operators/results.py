@@ -167,14 +167,14 @@ def _output_path(filepath: str, suffix: str) -> Path:
         raise ResultsError("no output file path given")
     path = Path(bpy.path.abspath(filepath))
     if path.suffix.lower() != suffix:
-        path = path.with_name(path.name + suffix)
+        path = Path(bpy.path.ensure_ext(str(path), suffix))
     if not path.parent.is_dir():
         raise ResultsError(f"{path}: folder {path.parent} does not exist")
     return path
 
 
 class _ResultsOperator:
-    """execute() runs ``run``; a ResultsError or RigError is reported as an error and cancels."""
+    """execute() runs ``run``; a ResultsError, RigError or OSError is reported as an error and cancels."""
 
     def run(self, context) -> str:
         raise NotImplementedError
@@ -182,11 +182,23 @@ class _ResultsOperator:
     def execute(self, context):
         try:
             message = self.run(context)
-        except (ResultsError, RigError) as exc:
+        except (ResultsError, RigError, OSError) as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         self.report({"INFO"}, message)
         return {"FINISHED"}
+
+
+class _ExportOperator(_ResultsOperator):
+    """In the UI, an export without a file path opens the file browser first."""
+
+    def invoke(self, context, event):
+        if not self.filepath and context.window is not None and not bpy.app.background:
+            self.filepath = bpy.path.ensure_ext(bpy.path.clean_name(
+                self.armature or getattr(context.active_object, "name", "drapecap")), self.filename_ext)
+            context.window_manager.fileselect_add(self)
+            return {"RUNNING_MODAL"}
+        return self.execute(context)
 
 
 # ---- operators ----------------------------------------------------------------------------------
@@ -213,12 +225,14 @@ class DRAPECAP_OT_filter_curves(_ResultsOperator, bpy.types.Operator):
         return f"filtered {len(new)} curves of '{arm.name}' at {self.cutoff_hz:g} Hz{note}"
 
 
-class DRAPECAP_OT_export_bvh(_ResultsOperator, bpy.types.Operator):
+class DRAPECAP_OT_export_bvh(_ExportOperator, bpy.types.Operator):
     """Export the armature's motion as BVH with Blender's own exporter"""
 
     bl_idname = "drapecap.export_bvh"
     bl_label = "Export BVH"
+    filename_ext = ".bvh"
 
+    filter_glob: bpy.props.StringProperty(default="*.bvh", options={"HIDDEN"})
     armature: bpy.props.StringProperty(name="Armature", description="Armature to export (empty: active)")
     filepath: bpy.props.StringProperty(name="File", subtype="FILE_PATH", description="BVH file to write")
     frame_start: bpy.props.IntProperty(name="Start", default=0, description="First frame (0: the scene's start)")
@@ -231,8 +245,8 @@ class DRAPECAP_OT_export_bvh(_ResultsOperator, bpy.types.Operator):
         start, end = self.frame_start or scene.frame_start, self.frame_end or scene.frame_end
         if end < start:
             raise ResultsError(f"frame range {start}..{end} is empty")
-        if context.mode != "OBJECT":
-            raise ResultsError(f"leave {context.mode.replace('_', ' ').title()} mode first (BVH export needs Object Mode)")
+        if context.mode.startswith("EDIT"):
+            raise ResultsError("leave Edit Mode first (the armature's bone data is not current)")
         _ensure_bvh_addon()
         partial = path.with_name(f".partial-{path.name}")
         layer = context.view_layer
@@ -258,12 +272,14 @@ class DRAPECAP_OT_export_bvh(_ResultsOperator, bpy.types.Operator):
         return f"wrote {path} (frames {start}..{end})"
 
 
-class DRAPECAP_OT_export_angles_csv(_ResultsOperator, bpy.types.Operator):
+class DRAPECAP_OT_export_angles_csv(_ExportOperator, bpy.types.Operator):
     """Write the anatomical joint angles of every tracked frame as CSV (the take's angles.csv format)"""
 
     bl_idname = "drapecap.export_angles_csv"
     bl_label = "Export Angles CSV"
+    filename_ext = ".csv"
 
+    filter_glob: bpy.props.StringProperty(default="*.csv", options={"HIDDEN"})
     armature: bpy.props.StringProperty(name="Armature", description="Tracked armature (empty: active)")
     filepath: bpy.props.StringProperty(name="File", subtype="FILE_PATH", description="CSV file to write")
     bone_map: bpy.props.StringProperty(name="Bone Map", subtype="FILE_PATH",

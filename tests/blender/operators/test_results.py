@@ -226,8 +226,10 @@ class TestExportAnglesCsv:
         want = knee_angles(arm, frames)
         assert np.allclose(cols["knee_flexion_L"], want[:, 0], atol=1e-9)
         assert np.all(np.isnan(cols["knee_adduction_L"]))
-        head = np.array([read_pelvis_head(arm, f) for f in frames])
-        assert np.allclose(np.stack([cols["pelvis_x"], cols["pelvis_y"], cols["pelvis_z"]], 1), head, atol=1e-6)
+        truth = generator_angles(arm, frames)  # the generator's rig has the convention's bone frames
+        for column in ("pelvis_x", "pelvis_y", "pelvis_z", "pelvis_yaw", "pelvis_tilt", "pelvis_list",
+                       "knee_flexion_R", "hip_flexion_L", "hip_abduction_R", "ankle_dorsiflexion_L"):
+            assert np.allclose(cols[column], truth[column], atol=1e-4), column
 
     def test_needs_tracked_frames(self, scene, tmp_path):
         from drapecap.sample_scenes.anthropometry import Anthropometry
@@ -239,8 +241,13 @@ class TestExportAnglesCsv:
         assert not (tmp_path / "a.csv").exists()
 
 
-def read_pelvis_head(arm, frame: int) -> np.ndarray:
-    bpy.context.scene.frame_set(frame)
-    ev = arm.evaluated_get(bpy.context.evaluated_depsgraph_get())
-    M = np.array(ev.matrix_world) @ np.array(ev.pose.bones["pelvis"].matrix)
-    return M[:3, 3]
+def generator_angles(arm, frames) -> dict[str, np.ndarray]:
+    """core.angles.body_angles of the generator's armature (bones in the convention's frames) per frame."""
+    from drapecap.core.angles import body_angles
+    from drapecap.sample_scenes.subject import bone_world_matrices
+
+    rows = []
+    for f in frames:
+        bpy.context.scene.frame_set(f)
+        rows.append(body_angles(bone_world_matrices(arm.evaluated_get(bpy.context.evaluated_depsgraph_get()))))
+    return {c: np.array([r[c] for r in rows]) for c in rows[0]}
