@@ -160,10 +160,18 @@ class TestExportBvh:
 
     def test_frame_range_and_bad_path(self, scene, tmp_path):
         arm = keyed_walk(scene, n=6)
-        path = tmp_path / "part.bvh"
+        other = bpy.data.objects.new("other", None)
+        scene.collection.objects.link(other)
+        other.select_set(True)
+        arm.select_set(False)
+        bpy.context.view_layer.objects.active = other
+        scene.frame_set(5)
+        path = tmp_path / "part"  # the extension is added
         bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path), frame_start=2, frame_end=4)
-        text = path.read_text()
-        assert "Frames: 3" in text
+        text = (tmp_path / "part.bvh").read_text()
+        assert "Frames: 3" in text and 'JOINT shin.L' in text
+        assert scene.frame_current == 5
+        assert bpy.context.view_layer.objects.active == other and other.select_get() and not arm.select_get()
         with pytest.raises(RuntimeError, match="does not exist"):
             bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(tmp_path / "no" / "x.bvh"))
         with pytest.raises(RuntimeError, match="is empty"):
@@ -209,6 +217,15 @@ class TestTrackedTakeExport:
         assert np.allclose(cols["knee_flexion_R"], original[:, 1], atol=1e-9)
         assert bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0) == {"FINISHED"}
         assert np.allclose(knee_angles(arm, frames), original, atol=1e-9)  # 3 frames: too short, left as they are
+
+    def test_exports_from_pose_mode(self, scene, tmp_path):
+        arm = keyed_walk(scene, n=4)
+        bpy.context.view_layer.objects.active = arm
+        bpy.ops.object.mode_set(mode="POSE")
+        path = tmp_path / "pose.bvh"
+        assert bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path)) == {"FINISHED"}
+        assert "Frames: 4" in path.read_text()
+        assert arm.mode == "POSE"
 
 
 class TestExportAnglesCsv:
