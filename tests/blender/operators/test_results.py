@@ -177,6 +177,15 @@ class TestExportBvh:
         with pytest.raises(RuntimeError, match="is empty"):
             bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path), frame_start=5, frame_end=3)
 
+    def test_exports_from_pose_mode(self, scene, tmp_path):
+        arm = keyed_walk(scene, n=4)
+        bpy.context.view_layer.objects.active = arm
+        bpy.ops.object.mode_set(mode="POSE")
+        path = tmp_path / "pose.bvh"
+        assert bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path)) == {"FINISHED"}
+        assert "Frames: 4" in path.read_text()
+        assert arm.mode == "POSE"
+
 
 @pytest.fixture(scope="module")
 def tracked_take(tmp_path_factory, registered):
@@ -217,15 +226,6 @@ class TestTrackedTakeExport:
         assert np.allclose(cols["knee_flexion_R"], original[:, 1], atol=1e-9)
         assert bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0) == {"FINISHED"}
         assert np.allclose(knee_angles(arm, frames), original, atol=1e-9)  # 3 frames: too short, left as they are
-
-    def test_exports_from_pose_mode(self, scene, tmp_path):
-        arm = keyed_walk(scene, n=4)
-        bpy.context.view_layer.objects.active = arm
-        bpy.ops.object.mode_set(mode="POSE")
-        path = tmp_path / "pose.bvh"
-        assert bpy.ops.drapecap.export_bvh(armature=arm.name, filepath=str(path)) == {"FINISHED"}
-        assert "Frames: 4" in path.read_text()
-        assert arm.mode == "POSE"
 
 
 class TestExportAnglesCsv:
