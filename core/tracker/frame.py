@@ -42,6 +42,18 @@ class StageTimer:
             self.seconds[stage] += time.perf_counter() - t0
 
 
+def neutral_prior(model: BodyModel, x: np.ndarray, weight: float) -> TemporalPrior | None:
+    """A weak pull of the joint angles towards the rest pose (root free), for frames without history:
+    what silhouettes cannot see (a straight leg's rotation about its own axis) stays anatomically neutral."""
+    if weight <= 0:
+        return None
+    pose = x.copy()
+    pose[6:] = 0.0
+    w = np.zeros(model.chain.layout.size)
+    w[6:] = weight
+    return TemporalPrior(pose=pose, weights=w)
+
+
 def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
     """(P,) temporal-prior weights in the solver's increment parametrisation."""
     w = np.full(model.chain.layout.size, settings.prior_angle_weight)
@@ -119,13 +131,16 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
 
 def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                 plates: Sequence[np.ndarray | None] | None, frame: int, x_pred: np.ndarray,
-                settings: TrackerSettings, timer: StageTimer | None = None) -> FrameResult:
-    """Track one frame from the predicted pose ``x_pred`` ((P,) pose vector)."""
+                settings: TrackerSettings, timer: StageTimer | None = None,
+                prior_pose: np.ndarray | None = None) -> FrameResult:
+    """Track one frame from the predicted pose ``x_pred`` ((P,) pose vector); the temporal prior pulls
+    towards ``prior_pose`` (default: the prediction)."""
     timer = timer or StageTimer()
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
     weights = prior_weights(model, settings)
-    prior = TemporalPrior(pose=x_pred.copy(), weights=weights) if np.any(weights > 0) else None
+    pull = x_pred if prior_pose is None else prior_pose
+    prior = TemporalPrior(pose=pull.copy(), weights=weights) if np.any(weights > 0) else None
     x = x_pred.copy()
     iterations = 0
     targets: list[views.ViewTarget | None] = []

@@ -26,6 +26,8 @@ class TrackerSettings:
             unobservable directions towards the prediction, in px^2 per rad^2 (joint angles, pelvis
             rotation) and px^2 per m^2 (pelvis translation): the solver's residuals are reprojection
             distances in pixels.
+        neutral_weight: on the first frame (no history) a pull of the joint angles towards the rest pose,
+            px^2 per rad^2, so that what the silhouettes cannot show stays anatomically neutral.
         velocity_prediction: predict each frame from the last two (constant velocity) rather than the last.
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.
@@ -47,6 +49,7 @@ class TrackerSettings:
     prior_angle_weight: float = 10.0
     prior_root_rotation_weight: float = 10.0
     prior_root_weight: float = 10.0
+    neutral_weight: float = 50.0
     velocity_prediction: bool = True
     samples: int = 6
     resample_error: float = 0.25

@@ -13,7 +13,7 @@ from typing import Callable, Iterator, Sequence
 import numpy as np
 
 from ..camera import Camera
-from .frame import StageTimer, fit_to_targets, silhouette_ious, track_frame
+from .frame import StageTimer, fit_to_targets, neutral_prior, silhouette_ious, track_frame
 from .initialise import heading_candidates, silhouette_centre
 from .model import BodyModel
 from .result import FrameResult
@@ -49,7 +49,7 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
     coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
 
     def solve(x, s=settings):
-        return fit_to_targets(model, cameras, targets, x, None, s, timer)[0]
+        return fit_to_targets(model, cameras, targets, x, neutral_prior(model, x, settings.neutral_weight), s, timer)[0]
 
     def error(x):
         return 1.0 - float(np.nanmean(silhouette_ious(model, cameras, targets, x, timer)))
@@ -115,14 +115,21 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
         if not history:
             x_pred = start_pose.copy() if start_pose is not None else initial_pose(
                 model, cameras, images, plates, settings, timer)
-            # a start pose is only a rough guess: no pull towards it, and more time to converge
-            frame_settings = replace(settings, prior_angle_weight=0.0, prior_root_rotation_weight=0.0, prior_root_weight=0.0,
+            # a start pose is only a rough guess: no pull towards it but a weak one towards anatomical
+            # neutral, and more time to converge
+            frame_settings = replace(settings, prior_angle_weight=settings.neutral_weight,
+                                     prior_root_rotation_weight=0.0, prior_root_weight=0.0,
                                      icp_iterations=3 * settings.icp_iterations)
+            neutral = x_pred.copy()
+            neutral[6:] = 0.0
         else:
             x_pred = predict(model, history, settings)
             frame_settings = settings
-        result = track_frame(model, cameras, images, plates, frame, x_pred, frame_settings, timer)
+            neutral = None
+        result = track_frame(model, cameras, images, plates, frame, x_pred, frame_settings, timer, prior_pose=neutral)
         if not history:  # the first frame has no history to lean on: iterate it once more to a steady state
-            result = track_frame(model, cameras, images, plates, frame, result.pose, frame_settings, timer)
+            neutral[:6] = result.pose[:6]
+            result = track_frame(model, cameras, images, plates, frame, result.pose, frame_settings, timer,
+                                 prior_pose=neutral)
         history = (history + [result.pose])[-2:]
         yield result
