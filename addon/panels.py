@@ -90,4 +90,28 @@ class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
             layout.label(text=f"Confidence at this frame: {arm['drapecap_confidence']:.2f}")
 
 
-CLASSES = (DRAPECAP_UL_footage, DRAPECAP_PT_cameras, DRAPECAP_PT_footage, DRAPECAP_PT_track)
+class DRAPECAP_PT_results(_DrapeCapPanel, bpy.types.Panel):
+    bl_label = "Results"
+    bl_idname = "DRAPECAP_PT_results"
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.drapecap
+        arm = settings.armature
+        if arm is None:
+            layout.label(text="Pick the tracked armature in the Track panel")
+            return
+        box = layout.box()
+        box.label(text="Filter Curves (zero-phase, keys stay on tracked frames)")
+        row = box.row(align=True)
+        row.prop(settings, "filter_cutoff_hz")
+        op = row.operator("drapecap.filter_curves", text="Filter")
+        op.armature, op.cutoff_hz = arm.name, settings.filter_cutoff_hz
+        box = layout.box()
+        box.label(text="Export")
+        box.operator("drapecap.export_bvh", icon="EXPORT").armature = arm.name
+        op = box.operator("drapecap.export_angles_csv", icon="EXPORT")
+        op.armature, op.bone_map = arm.name, settings.bone_map
+
+
+CLASSES = (DRAPECAP_UL_footage, DRAPECAP_PT_cameras, DRAPECAP_PT_footage, DRAPECAP_PT_track, DRAPECAP_PT_results)

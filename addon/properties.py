@@ -31,6 +31,8 @@ class DRAPECAP_PG_scene(bpy.types.PropertyGroup):
                                     description="The subject's body mesh, skinned to the armature")
     bone_map: bpy.props.StringProperty(name="Bone Map", subtype="FILE_PATH",
                                        description="JSON {role: bone} for rigs whose bone names are not recognised")
+    filter_cutoff_hz: bpy.props.FloatProperty(name="Cut-off (Hz)", default=6.0, min=0.01, soft_max=20.0,
+                                              description="Low-pass cut-off of the zero-phase curve filter")
     use_armature_pose: bpy.props.BoolProperty(name="Start From Armature Pose", default=False,
                                               description="Use the armature's pose at the first frame as the start")
     calibration_path: bpy.props.StringProperty(name="Calibration", subtype="FILE_PATH")
