@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Callable, Iterator, Sequence
 
+import cv2
 import numpy as np
 
 from ..camera import Camera
@@ -45,7 +46,8 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
         raise TrackingError(f"the subject is visible in {len(usable)} camera(s) on the first frame; "
                             "at least two (with background plates, or a start pose) are needed")
     centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
-    targets = [views.target_from_mask(m) if m is not None else None for m in masks]
+    targets = [initial_target(img, m, plates[i] if plates is not None else None, settings)
+               for i, (img, m) in enumerate(zip(images, masks))]
     coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
 
     def solve(x, s=settings):
@@ -62,7 +64,24 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
     coarse_fits = [solve(x, coarse) for x in starts]
     best_few = np.argsort([error(x) for x in coarse_fits])[:3]
     refined = [solve(coarse_fits[i]) for i in best_few]
+    # A subject standing straight looks much the same from behind: the feet and the knees' bending
+    # direction decide, so the best fit turned about the vertical by 180 deg competes too.
+    turn = np.zeros(model.chain.layout.size)
+    turn[2] = np.pi
+    refined.append(solve(model.chain.retract(min(refined, key=error), turn)))
     return min(refined, key=error)
+
+
+def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.ndarray | None,
+                   settings: TrackerSettings) -> views.ViewTarget | None:
+    """First-frame target of one view: the plate difference refined by the level-set segmentation
+    (started from the difference grown by a few pixels), which is cleaner in shadows."""
+    if image is None or mask is None or not mask.any():
+        return None
+    if settings.segment:
+        grown = cv2.dilate(mask.astype(np.uint8), np.ones((9, 9), np.uint8)).astype(bool)
+        return views.segment_view(image, grown, plate, settings)
+    return views.target_from_mask(mask)
 
 
 def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray]:
