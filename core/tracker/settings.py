@@ -28,6 +28,10 @@ class TrackerSettings:
             distances in pixels.
         neutral_weight: on the first frame (no history) a pull of the joint angles towards the rest pose,
             px^2 per rad^2, so that what the silhouettes cannot show stays anatomically neutral.
+        start_min_frames, start_max_frames, start_margin: without a start pose the automatic first-frame
+            guesses are tracked side by side until, after at least ``start_min_frames`` frames, one's mean
+            silhouette error is lower by ``start_margin`` than the other's, or for ``start_max_frames``
+            frames; then the best one's frames are yielded (a latency of that many frames at the start).
         velocity_prediction: predict each frame from the last two (constant velocity) rather than the last.
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.
@@ -50,6 +54,9 @@ class TrackerSettings:
     prior_root_rotation_weight: float = 10.0
     prior_root_weight: float = 10.0
     neutral_weight: float = 50.0
+    start_min_frames: int = 3
+    start_max_frames: int = 20
+    start_margin: float = 0.02
     velocity_prediction: bool = True
     samples: int = 6
     resample_error: float = 0.25

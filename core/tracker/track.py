@@ -38,7 +38,17 @@ def predict(model: BodyModel, history: Sequence[np.ndarray], settings: TrackerSe
 def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                  plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
                  timer: StageTimer) -> np.ndarray:
-    """First-frame pose: rest pose at the silhouettes' centre, best of several headings."""
+    """First-frame pose guess: the better of :func:`initial_candidates` by silhouette error."""
+    return initial_candidates(model, cameras, images, plates, settings, timer)[0]
+
+
+def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
+                       plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
+                       timer: StageTimer) -> list[np.ndarray]:
+    """First-frame pose guesses: the rest pose at the silhouettes' centre fitted at several headings and
+    hip / knee flexions; returns the best fit and the best fit turned by 180 deg about the vertical, the
+    better one first. A subject standing straight looks much the same from behind (only the feet and
+    the knees' bending direction tell), so the tracker keeps both until the first frame is fitted."""
     masks = [views.foreground_mask(img, plates[i] if plates is not None else None)
              if img is not None else None for i, img in enumerate(images)]
     usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
@@ -64,12 +74,11 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
     coarse_fits = [solve(x, coarse) for x in starts]
     best_few = np.argsort([error(x) for x in coarse_fits])[:3]
     refined = [solve(coarse_fits[i]) for i in best_few]
-    # A subject standing straight looks much the same from behind: the feet and the knees' bending
-    # direction decide, so the best fit turned about the vertical by 180 deg competes too.
+    best = min(refined, key=error)
     turn = np.zeros(model.chain.layout.size)
     turn[2] = np.pi
-    refined.append(solve(model.chain.retract(min(refined, key=error), turn)))
-    return min(refined, key=error)
+    turned = solve(model.chain.retract(best, turn))
+    return sorted([best, turned], key=error)
 
 
 def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.ndarray | None,
@@ -109,6 +118,16 @@ def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray
     return out
 
 
+def first_frame(model: BodyModel, cameras, images, plates, frame: int, x: np.ndarray, settings: TrackerSettings,
+                timer: StageTimer) -> FrameResult:
+    """A frame without history, fitted from ``x`` and then once more from its own result (steady state)."""
+    neutral = x.copy()
+    neutral[6:] = 0.0
+    result = track_frame(model, cameras, images, plates, frame, x, settings, timer, prior_pose=neutral)
+    neutral[:6] = result.pose[:6]
+    return track_frame(model, cameras, images, plates, frame, result.pose, settings, timer, prior_pose=neutral)
+
+
 def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[int], Sequence[np.ndarray | None]],
           frames: Sequence[int], settings: TrackerSettings | None = None,
           plates: Sequence[np.ndarray | None] | None = None, start_pose: np.ndarray | None = None
@@ -124,31 +143,49 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
         start_pose: (P,) pose of the first frame's prediction; found automatically when None.
     """
     settings = settings or TrackerSettings()
-    history: list[np.ndarray] = []
+    first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
+                             prior_root_weight=0.0, icp_iterations=3 * settings.icp_iterations)
+    hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
     for frame in frames:
         timer = StageTimer()
         with timer("read"):
             images = list(read_images(frame))
         if len(images) != len(cameras):
             raise TrackingError(f"frame {frame}: {len(images)} images for {len(cameras)} cameras")
-        if not history:
-            x_pred = start_pose.copy() if start_pose is not None else initial_pose(
+        if hypotheses is None:
+            # A start pose is only a rough guess: no pull towards it but a weak one towards anatomical
+            # neutral, and more time to converge. Without one, the automatic guesses (a pose and the same
+            # turned round) are all tracked until their silhouette errors tell them apart.
+            starts = [start_pose.copy()] if start_pose is not None else initial_candidates(
                 model, cameras, images, plates, settings, timer)
-            # a start pose is only a rough guess: no pull towards it but a weak one towards anatomical
-            # neutral, and more time to converge
-            frame_settings = replace(settings, prior_angle_weight=settings.neutral_weight,
-                                     prior_root_rotation_weight=0.0, prior_root_weight=0.0,
-                                     icp_iterations=3 * settings.icp_iterations)
-            neutral = x_pred.copy()
-            neutral[6:] = 0.0
+            hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
+                          for x in starts]
         else:
-            x_pred = predict(model, history, settings)
-            frame_settings = settings
-            neutral = None
-        result = track_frame(model, cameras, images, plates, frame, x_pred, frame_settings, timer, prior_pose=neutral)
-        if not history:  # the first frame has no history to lean on: iterate it once more to a steady state
-            neutral[:6] = result.pose[:6]
-            result = track_frame(model, cameras, images, plates, frame, result.pose, frame_settings, timer,
-                                 prior_pose=neutral)
-        history = (history + [result.pose])[-2:]
+            for results in hypotheses:
+                history = [r.pose for r in results[-2:]]
+                results.append(track_frame(model, cameras, images, plates, frame, predict(model, history, settings),
+                                           settings, timer))
+        if len(hypotheses) > 1 and not _decided(hypotheses, settings):
+            continue
+        if len(hypotheses) > 1:
+            hypotheses = [min(hypotheses, key=lambda rs: float(np.mean([r.error for r in rs])))]
+            yield from hypotheses[0][:-1]
+        result = hypotheses[0][-1]
+        result.timings = dict(timer.seconds)  # includes the competing hypotheses' work on this frame
+        result.timings["total"] = sum(v for k, v in timer.seconds.items() if k != "total")
+        hypotheses[0] = hypotheses[0][-2:]
         yield result
+    if hypotheses is not None and len(hypotheses) > 1:  # the take ended before the starts were told apart
+        yield from min(hypotheses, key=lambda rs: float(np.mean([r.error for r in rs])))
+
+
+def _decided(hypotheses: list[list[FrameResult]], settings: TrackerSettings) -> bool:
+    """Whether the competing starts can be told apart: one's mean silhouette error is clearly the lowest
+    after ``start_min_frames``, or ``start_max_frames`` frames have been tracked."""
+    n = len(hypotheses[0])
+    if n >= settings.start_max_frames:
+        return True
+    if n < settings.start_min_frames:
+        return False
+    errors = sorted(float(np.mean([r.error for r in rs])) for rs in hypotheses)
+    return errors[1] - errors[0] > settings.start_margin
