@@ -113,8 +113,8 @@ def bench_collision(runs: int) -> None:
     near = np.abs(exact) < 0.05
     smooth = near & (P[:, 2] < 0.8)  # away from the sharp rims of the hip caps
     Q = P[near][:1000]
-    print(f"\ncollision body accuracy vs the exact solid (points within 5 cm of the legs; 'smooth' = the "
-          f"cylinder sides, 'all' includes the sharp cap rims); query of 1000 such points")
+    print("\ncollision body accuracy vs the exact solid (points within 5 cm of the legs; 'smooth' = the "
+          "cylinder sides, 'all' includes the sharp cap rims); query of 1000 such points")
     head = (f"{'spacing':>8s} {'samples':>8s} {'build':>7s} {'query':>7s} {'q<=8cm':>7s} {'smooth max':>10s}"
             f" {'all p99':>8s} {'all max':>8s} {'sign errs':>9s}")
     print(head + "\n" + "-" * len(head))
