@@ -168,7 +168,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
         if len(hypotheses) > 1 and not _decided(hypotheses, settings):
             continue
         if len(hypotheses) > 1:
-            hypotheses = [min(hypotheses, key=lambda rs: float(np.mean([r.error for r in rs])))]
+            hypotheses = [_chosen(hypotheses, settings)]
             yield from hypotheses[0][:-1]
         result = hypotheses[0][-1]
         result.timings = dict(timer.seconds)  # includes the competing hypotheses' work on this frame
@@ -176,7 +176,17 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
         hypotheses[0] = hypotheses[0][-2:]
         yield result
     if hypotheses is not None and len(hypotheses) > 1:  # the take ended before the starts were told apart
-        yield from min(hypotheses, key=lambda rs: float(np.mean([r.error for r in rs])))
+        yield from _chosen(hypotheses, settings)
+
+
+def _mean_error(results: list[FrameResult]) -> float:
+    return float(np.mean([r.error for r in results]))
+
+
+def _chosen(hypotheses: list[list[FrameResult]], settings: TrackerSettings) -> list[FrameResult]:
+    """The first (best-fitting) start, unless another one's mean silhouette error is lower by the margin."""
+    best = min(hypotheses, key=_mean_error)
+    return best if _mean_error(hypotheses[0]) - _mean_error(best) > settings.start_margin else hypotheses[0]
 
 
 def _decided(hypotheses: list[list[FrameResult]], settings: TrackerSettings) -> bool:
@@ -187,5 +197,5 @@ def _decided(hypotheses: list[list[FrameResult]], settings: TrackerSettings) -> 
         return True
     if n < settings.start_min_frames:
         return False
-    errors = sorted(float(np.mean([r.error for r in rs])) for rs in hypotheses)
+    errors = sorted(_mean_error(rs) for rs in hypotheses)
     return errors[1] - errors[0] > settings.start_margin
