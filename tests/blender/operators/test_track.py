@@ -12,6 +12,7 @@ bpy = pytest.importorskip("bpy")
 from drapecap.cli.track import prepare_scene, resolve_inputs  # noqa: E402
 from drapecap.core.take import read_angles_csv  # noqa: E402
 from drapecap.core.tracker.metrics import angle_errors, chain_angles_deg  # noqa: E402
+from drapecap.operators.results import action_fcurves  # noqa: E402
 from drapecap.operators.rig_data import load_subject, read_chain_pose  # noqa: E402
 
 from ..conftest import scene_snapshot  # noqa: E402
@@ -32,15 +33,8 @@ def prepared(take):
     return spec, a, b
 
 
-def fcurves(obj):
-    action = obj.animation_data.action
-    if hasattr(action, "fcurves"):
-        return list(action.fcurves)
-    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
-
-
 def keys_by_curve(obj) -> dict[str, list[float]]:
-    return {f"{fc.data_path}[{fc.array_index}]": [k.co[0] for k in fc.keyframe_points] for fc in fcurves(obj)}
+    return {f"{fc.data_path}[{fc.array_index}]": [k.co[0] for k in fc.keyframe_points] for fc in action_fcurves(obj)}
 
 
 class TestTrackOperator:
