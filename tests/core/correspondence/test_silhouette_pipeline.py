@@ -9,36 +9,14 @@ from drapecap.core.correspondence.silhouette_metrics import mask_iou, silhouette
 from drapecap.core.segmentation.levelset import segment
 from drapecap.core.silhouette.silhouette_renderer import SilhouetteRenderer
 
-
-def icosphere3(radius: float, center) -> tuple[np.ndarray, np.ndarray]:
-    t = (1 + 5 ** 0.5) / 2
-    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
-         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
-    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
-         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11),
-         (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-    verts = [np.array(p, float) / np.linalg.norm(p) for p in v]
-    for _ in range(4):
-        cache, new = {}, []
-        for tri in f:
-            m = []
-            for a, b in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
-                key = (min(a, b), max(a, b))
-                if key not in cache:
-                    p = verts[a] + verts[b]
-                    verts.append(p / np.linalg.norm(p))
-                    cache[key] = len(verts) - 1
-                m.append(cache[key])
-            new += [(tri[0], m[0], m[2]), (tri[1], m[1], m[0]), (tri[2], m[2], m[1]), (m[0], m[1], m[2])]
-        f = new
-    return np.array(verts) * radius + np.asarray(center, float), np.array(f, np.int64)
+from ..silhouette.conftest import icosphere
 
 
 class TestMatchRimToContourOnSegmentation:
     def test_correspondences_recover_the_motion(self):
         K = np.array([[800.0, 0, 319.5], [0, 800.0, 239.5], [0, 0, 1]])
         cam = Camera("axis", K, np.zeros(5), np.eye(3), np.array([0.0, 0.0, 4.0]), (640, 480))
-        v_model, f = icosphere3(0.5, (0.0, 0.0, 0.0))
+        v_model, f = icosphere(4, 0.5, (0.0, 0.0, 0.0))
         v_true = v_model + [0.03, 0.0, 0.0]                      # 6 px to the right in the image
         rend = SilhouetteRenderer(f, len(v_model))
         model = rend.render(v_model, cam)
