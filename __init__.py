@@ -14,6 +14,7 @@ _MODULES = (
     "operators.import_footage",
     "operators.track",
     "operators.results",
+    "operators.export_fbx",
     "addon.cli_command",
     "addon.panels",
 )
