@@ -21,7 +21,7 @@ from drapecap.core.rig.roles import ROLES, find_roles
 from drapecap.core.rig.subject_chain import build_subject_chain
 from drapecap.core.tracker.metrics import chain_angles_deg
 
-SPREAD_DEG = 7.0  # the Mixamo rig's A-pose: each leg turned outward about the forward axis
+SPREAD_DEG = 3.0  # the Mixamo rig's A-pose: each leg turned outward about the forward axis (*)
 _SIDES = {"L": 1.0, "R": -1.0}
 _NAMES = {"L": "Left", "R": "Right"}
 
