@@ -107,6 +107,7 @@ def overlay_frames(cameras: Sequence[Camera], read_images: Callable[[int], Seque
                 view = draw(frame, i, cam, img)
                 seconds[cam.name] = time.perf_counter() - t
                 writer.write(cam.name, frame, view.image)
+                writer.write_mask(cam.name, frame, view.mask)
                 masks[cam.name] = view.mask
             yield OverlayFrame(frame=int(frame), masks=masks, seconds=seconds, total_seconds=time.perf_counter() - t0)
         writer.finish()
@@ -118,7 +119,7 @@ def overlay_frames(cameras: Sequence[Camera], read_images: Callable[[int], Seque
 
 def render_overlays(cameras: Sequence[Camera], read_images: Callable[[int], Sequence[np.ndarray | None]],
                     frames: Sequence[int], meshes_at: Callable[[int], Sequence[OverlayMesh]], out_dir: Path | str,
-                    fps: float, video: bool = True, png: bool = True, outline: bool = True,
+                    fps: float, video: bool = True, png: bool = True, masks: bool = False, outline: bool = True,
                     progress: Callable[[str], None] = lambda _msg: None) -> OverlaySummary:
     """The fast OpenCV overlays of ``frames`` for every camera, written to ``out_dir``.
 
@@ -127,7 +128,7 @@ def render_overlays(cameras: Sequence[Camera], read_images: Callable[[int], Sequ
     summary = OverlaySummary(out_dir=Path(out_dir))
     total, views = 0.0, 0
     frames = list(frames)
-    writer = OverlayWriter(out_dir, fps, video=video, png=png)
+    writer = OverlayWriter(out_dir, fps, video=video, png=png, masks=masks)
     for k, result in enumerate(overlay_frames(cameras, read_images, frames, fast_drawer(meshes_at, outline), writer)):
         summary.frames.append(result.frame)
         total += sum(result.seconds.values())

@@ -1,4 +1,5 @@
-"""Overlay files: ``<out>/<camera>/<frame:06d>.png`` per frame and ``<out>/<camera>.mp4`` per camera.
+"""Overlay files: ``<out>/<camera>/<frame:06d>.png`` per frame and ``<out>/<camera>.mp4`` per camera;
+optionally the model's mask ``<out>/masks/<camera>/<frame:06d>.png`` (0 / 255, for compositing and checks).
 
 Every file is written under a temporary name in its final folder and renamed into place (``os.replace``),
 so a killed run never leaves a truncated file under a final name. A camera's video is encoded while the
@@ -16,6 +17,7 @@ import cv2
 import numpy as np
 
 PNG_PATTERN = "{frame:06d}.png"
+MASK_FOLDER = "masks"
 VIDEO_CODECS = (("mp4v", ".mp4"), ("MJPG", ".avi"))
 
 
@@ -66,20 +68,36 @@ class OverlayWriter:
         fps: video frame rate.
         video: also encode one video per camera.
         png: write the PNG frames.
+        masks: also write the model masks.
     """
 
-    def __init__(self, out_dir: Path | str, fps: float, video: bool = True, png: bool = True) -> None:
+    def __init__(self, out_dir: Path | str, fps: float, video: bool = True, png: bool = True,
+                 masks: bool = False) -> None:
         if not fps or fps <= 0:
             raise ValueError(f"{out_dir}: fps must be positive, got {fps!r}")
         self.out_dir = Path(out_dir)
         self.fps = float(fps)
-        self.video, self.png = bool(video), bool(png)
+        self.video, self.png, self.masks = bool(video), bool(png), bool(masks)
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self._videos: dict[str, tuple[cv2.VideoWriter, Path, Path, tuple[int, int]]] = {}
         self.videos: dict[str, Path] = {}
 
     def png_path(self, camera: str, frame: int) -> Path:
         return self.out_dir / camera / PNG_PATTERN.format(frame=int(frame))
+
+    def mask_path(self, camera: str, frame: int) -> Path:
+        return self.out_dir / MASK_FOLDER / camera / PNG_PATTERN.format(frame=int(frame))
+
+    def write_mask(self, camera: str, frame: int, mask: np.ndarray) -> None:
+        """(H, W) bool model mask of ``camera`` at ``frame`` as a 0 / 255 PNG (when ``masks`` is on)."""
+        if not self.masks:
+            return
+        path = self.mask_path(camera, frame)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        ok, buf = cv2.imencode(".png", np.asarray(mask, bool).astype(np.uint8) * 255)
+        if not ok:
+            raise OSError(f"{path}: could not encode the PNG")
+        write_bytes_atomic(path, buf.tobytes())
 
     def write(self, camera: str, frame: int, image_rgb: np.ndarray) -> None:
         """Add (H, W, 3) uint8 RGB ``image_rgb`` as ``frame`` of ``camera`` (frames in order per camera)."""

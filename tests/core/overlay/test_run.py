@@ -59,7 +59,9 @@ class TestOverlayFrames:
 class TestRenderOverlays:
     def test_summary_of_the_fast_path(self, tmp_path):
         lines: list[str] = []
-        s = render_overlays(CAMS, read_images, range(1, 3), meshes_at, tmp_path / "o", fps=30, progress=lines.append)
+        s = render_overlays(CAMS, read_images, range(1, 3), meshes_at, tmp_path / "o", fps=30, masks=True,
+                            progress=lines.append)
         assert s.frames == [1, 2] and s.videos == {c.name: tmp_path / "o" / f"{c.name}.mp4" for c in CAMS}
         assert all(p.exists() for p in s.videos.values()) and s.seconds_per_view > 0
         assert len(lines) == 2 and lines[0].startswith("overlay frame 1 (1/2)")
+        assert sorted(p.name for p in (tmp_path / "o" / "masks" / "cam_01").iterdir()) == ["000001.png", "000002.png"]

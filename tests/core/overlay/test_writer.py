@@ -76,6 +76,16 @@ class TestOverlayWriter:
             w.write("cam_01", 2, image(10)[:, :32])
         w.abort()
 
+    def test_masks_only_when_asked(self, tmp_path):
+        mask = np.zeros((48, 64), bool)
+        mask[3, 5] = True
+        OverlayWriter(tmp_path / "no", fps=30).write_mask("cam_01", 7, mask)
+        assert not (tmp_path / "no" / "masks").exists()
+        w = OverlayWriter(tmp_path / "yes", fps=30, masks=True)
+        w.write_mask("cam_01", 7, mask)
+        back = cv2.imread(str(tmp_path / "yes" / "masks" / "cam_01" / "000007.png"), cv2.IMREAD_UNCHANGED)
+        assert back.dtype == np.uint8 and np.array_equal(back > 0, mask) and back.max() == 255
+
     def test_bad_fps(self, tmp_path):
         with pytest.raises(ValueError, match="fps must be positive"):
             OverlayWriter(tmp_path, fps=0)

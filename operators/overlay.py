@@ -1,0 +1,343 @@
+"""``drapecap.render_overlays``: the posed body and skirt drawn over every camera's footage (paper Figs. 3, 12, 19).
+
+For each DrapeCap camera with footage and each frame: ``<out>/<camera>/<frame:06d>.png`` and, when all
+frames are done, ``<out>/<camera>.mp4`` (core/overlay/writer.py). The meshes are the listed objects
+evaluated at each frame (armature-posed body, cloth or Mesh Cache skirt), so whatever drives them is drawn.
+
+Methods:
+    FAST    core/overlay: the evaluated meshes projected through the camera model (lens distortion
+            included), filled, tinted and outlined with OpenCV.
+    RENDER  Workbench renders of the objects (studio light, FXAA, transparent film) through a
+            distortion-free overscan camera per view, distorted with the lens model and composited over
+            the footage. Render settings, object colours and visibility are restored afterwards.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import replace
+from pathlib import Path
+
+import bpy
+import cv2
+import numpy as np
+
+from ..core.camera import Camera
+from ..core.footage import FootageError, open_source
+from ..core.footage.fit import fit_to_calibration
+from ..core.overlay import (OverlayFrame, OverlayMesh, OverlayWriter, ViewOverlay, composite_render, distortion_maps,
+                            fast_drawer, overlay_frames, overscan_camera, palette_colour)
+from .generator_runner import GeneratorOperatorMixin, UserError
+from .import_footage import PROP_FOOTAGE, PROP_OFFSET, scene_cameras
+from .scene_cameras import camera_from_object, create_camera_object
+
+RENDER_COLLECTION = "drapecap_overlay_cameras"
+METHODS = (("FAST", "Fast (OpenCV)", "Project and fill the meshes with OpenCV (fast preview)"),
+           ("RENDER", "Render (Workbench)", "Workbench render, distorted with the lens model and composited"))
+# Object types whose geometry renders; everything of these types not listed is hidden while rendering.
+_GEOMETRY = {"MESH", "CURVE", "SURFACE", "META", "FONT", "CURVES", "POINTCLOUD", "VOLUME", "GREASEPENCIL",
+             "GPENCIL", "EMPTY"}
+
+
+def evaluated_mesh(obj: bpy.types.Object, depsgraph: bpy.types.Depsgraph) -> tuple[np.ndarray, np.ndarray]:
+    """(V, 3) world vertices in metres and (T, 3) int triangles of ``obj`` evaluated in ``depsgraph``."""
+    ev = obj.evaluated_get(depsgraph)
+    me = ev.to_mesh()
+    try:
+        me.calc_loop_triangles()
+        co = np.empty(len(me.vertices) * 3, dtype=np.float32)
+        me.vertices.foreach_get("co", co)
+        tri = np.empty(len(me.loop_triangles) * 3, dtype=np.int32)
+        me.loop_triangles.foreach_get("vertices", tri)
+        M = np.array(ev.matrix_world, dtype=np.float64)
+    finally:
+        ev.to_mesh_clear()
+    return co.reshape(-1, 3).astype(np.float64) @ M[:3, :3].T + M[:3, 3], tri.reshape(-1, 3).astype(np.int64)
+
+
+def srgb_to_linear(rgb: tuple[int, int, int]) -> tuple[float, float, float]:
+    """0-255 sRGB -> 0-1 linear (object colours are linear; the Standard view transform shows them as sRGB)."""
+    c = np.asarray(rgb, dtype=np.float64) / 255.0
+    return tuple(float(v) for v in np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4))
+
+
+def default_objects(scene: bpy.types.Scene) -> list[bpy.types.Object]:
+    """The Track panel's body and skirt, then every other mesh deformed by or parented to its armature."""
+    settings = scene.drapecap
+    out = [o for o in (settings.body, getattr(settings, "skirt", None)) if o is not None and o.type == "MESH"]
+    arm = settings.armature
+    if arm is not None:
+        for obj in sorted(scene.objects, key=lambda o: o.name):
+            if obj.type != "MESH" or obj in out:
+                continue
+            if obj.parent == arm or any(m.type == "ARMATURE" and m.object == arm for m in obj.modifiers):
+                out.append(obj)
+    return out
+
+
+def resolve_objects(scene: bpy.types.Scene, names: str) -> list[bpy.types.Object]:
+    """Mesh objects named in ``names`` (comma-separated), or ``default_objects``; UserError naming a bad one."""
+    if not names.strip():
+        objs = default_objects(scene)
+        if not objs:
+            raise UserError("no objects to draw: list them (e.g. 'body, skirt') or pick the body in the Track panel")
+        return objs
+    objs = []
+    for name in (n.strip() for n in names.split(",")):
+        if not name:
+            continue
+        obj = bpy.data.objects.get(name)
+        if obj is None:
+            raise UserError(f"object '{name}' does not exist in this file")
+        if obj.type != "MESH":
+            raise UserError(f"object '{name}' is not a mesh (it is {obj.type.lower()})")
+        objs.append(obj)
+    return objs
+
+
+class _Footage:
+    """Footage of the cameras, one RGB image per camera at its calibrated size."""
+
+    def __init__(self, cam_objects: list[bpy.types.Object], cameras: list[Camera], frames: list[int]) -> None:
+        self.cameras = cameras
+        self.sources = []
+        try:
+            for obj in cam_objects:
+                src = open_source(bpy.path.abspath(obj[PROP_FOOTAGE]), offset=int(obj.get(PROP_OFFSET, 0)))
+                self.sources.append(src)
+                first, last = src.take_frame_range
+                if frames[0] < first or frames[-1] > last:
+                    raise UserError(f"camera '{obj.name}': footage {Path(src.path).name} covers frames {first}-{last}, "
+                                    f"not the frame range {frames[0]}-{frames[-1]}")
+        except FootageError as exc:
+            self.close()
+            raise UserError(str(exc)) from None
+        except UserError:
+            self.close()
+            raise
+
+    def read(self, frame: int) -> list[np.ndarray]:
+        return [fit_to_calibration(np.asarray(src.read_take_frame(frame)), cam.size)
+                for cam, src in zip(self.cameras, self.sources)]
+
+    def close(self) -> None:
+        for src in self.sources:
+            src.close()
+
+
+class _SceneState:
+    """Attributes changed for the overlay render, restored by ``restore()`` (idempotent)."""
+
+    def __init__(self) -> None:
+        self._saved: list[tuple[object, str, object]] = []
+
+    def set(self, owner: object, attr: str, value: object) -> None:
+        old = getattr(owner, attr)
+        if hasattr(old, "__len__") and not isinstance(old, str):
+            old = tuple(old)  # arrays (colours) come back as live views of the property
+        self._saved.append((owner, attr, old))
+        setattr(owner, attr, value)
+
+    def restore(self) -> None:
+        for owner, attr, value in reversed(self._saved):
+            try:
+                setattr(owner, attr, value)
+            except (ReferenceError, AttributeError, TypeError):
+                pass  # the datablock went away meanwhile
+        self._saved.clear()
+
+
+class WorkbenchDrawer:
+    """The RENDER method's view drawer: Workbench render of ``objects`` composited over the footage.
+
+    ``apply()`` switches the scene to the overlay settings and creates one distortion-free overscan camera
+    per view; ``close()`` removes them and restores everything.
+    """
+
+    def __init__(self, scene: bpy.types.Scene, objects: list[bpy.types.Object], cameras: list[Camera],
+                 alpha: float, outline: bool) -> None:
+        self.scene, self.objects, self.cameras = scene, objects, cameras
+        self.alpha, self.outline = alpha, outline
+        self._state = _SceneState()
+        # per view: render camera object, overscan (w, h), pixel aspect (x, y), distortion maps or None
+        self._views: list[tuple[bpy.types.Object, tuple[int, int], tuple[float, float],
+                                tuple[np.ndarray, np.ndarray] | None]] = []
+        self._dir = tempfile.TemporaryDirectory(prefix="drapecap-overlay-")
+        self._png = str(Path(self._dir.name) / "view.png")
+        self._applied = False
+
+    def apply(self) -> None:
+        scene, st = self.scene, self._state
+        self._applied = True
+        r, disp, sh = scene.render, scene.display, scene.display.shading
+        for owner, attr, value in (
+                (r, "engine", "BLENDER_WORKBENCH"), (r, "film_transparent", True), (r, "filepath", self._png),
+                (r, "resolution_percentage", 100), (r, "use_compositing", False), (r, "use_sequencer", False),
+                (r, "dither_intensity", 0.0), (disp, "render_aa", "FXAA"), (sh, "light", "STUDIO"),
+                (sh, "color_type", "OBJECT"), (sh, "show_shadows", False), (sh, "show_cavity", False),
+                (sh, "show_object_outline", False), (sh, "show_xray", False),
+                (r.image_settings, "file_format", "PNG"), (r.image_settings, "color_mode", "RGBA"),
+                (r.image_settings, "color_depth", "8"), (r.image_settings, "compression", 0),
+                (scene.view_settings, "view_transform", "Standard"), (scene.view_settings, "look", "None"),
+                (scene.view_settings, "exposure", 0.0), (scene.view_settings, "gamma", 1.0),
+                (scene, "camera", scene.camera), (r, "resolution_x", r.resolution_x),
+                (r, "resolution_y", r.resolution_y), (r, "pixel_aspect_x", r.pixel_aspect_x),
+                (r, "pixel_aspect_y", r.pixel_aspect_y)):
+            st.set(owner, attr, value)
+        for k, obj in enumerate(self.objects):
+            st.set(obj, "color", (*srgb_to_linear(palette_colour(k)), 1.0))
+            st.set(obj, "hide_render", False)
+        for obj in scene.objects:
+            if obj not in self.objects and obj.type in _GEOMETRY and not obj.hide_render:
+                st.set(obj, "hide_render", True)
+        coll = bpy.data.collections.new(RENDER_COLLECTION)
+        scene.collection.children.link(coll)
+        for cam in self.cameras:
+            over, pad = overscan_camera(cam)
+            obj = create_camera_object(replace(over, name=f"{cam.name}_overlay"), coll)
+            aspect = tuple(float(v) for v in obj["drapecap_pixel_aspect"])
+            for key in list(obj.keys()):  # a plain render camera, not listed as a DrapeCap camera
+                del obj[key]
+            self._views.append((obj, over.size, aspect, distortion_maps(cam, pad) if cam.has_distortion else None))
+        bpy.context.view_layer.update()
+
+    def render_rgba(self, index: int) -> np.ndarray:
+        """(H, W, 4) uint8 RGBA Workbench render of view ``index`` at the current frame (overscan, undistorted)."""
+        obj, (w, h), (ax, ay), _ = self._views[index]
+        scene, r = self.scene, self.scene.render
+        scene.camera = obj
+        r.resolution_x, r.resolution_y = w, h
+        r.pixel_aspect_x, r.pixel_aspect_y = ax, ay
+        bpy.ops.render.render(write_still=True)
+        img = cv2.imread(self._png, cv2.IMREAD_UNCHANGED)
+        if img is None or img.ndim != 3 or img.shape[2] != 4:
+            raise UserError(f"camera '{self.cameras[index].name}': the overlay render produced no RGBA image")
+        return cv2.cvtColor(img, cv2.COLOR_BGRA2RGBA)
+
+    def __call__(self, frame: int, index: int, camera: Camera, image: np.ndarray) -> ViewOverlay:
+        if not self._applied:
+            self.apply()
+        if self.scene.frame_current != frame:
+            self.scene.frame_set(frame)
+        maps = self._views[index][3]
+        return composite_render(image, self.render_rgba(index), camera, maps, alpha=self.alpha,
+                                outline=(255, 255, 255) if self.outline else None)
+
+    def close(self) -> None:
+        for obj, *_ in self._views:
+            data = obj.data
+            bpy.data.objects.remove(obj)
+            bpy.data.cameras.remove(data)
+        self._views.clear()
+        coll = bpy.data.collections.get(RENDER_COLLECTION)
+        if coll is not None and not coll.objects:
+            bpy.data.collections.remove(coll)
+        self._state.restore()
+        self._dir.cleanup()
+
+
+def mesh_reader(context, objects: list[bpy.types.Object], alpha: float):
+    """frame -> OverlayMeshes of ``objects`` evaluated at that frame (the scene is set to the frame)."""
+    scene = context.scene
+
+    def meshes_at(frame: int) -> list[OverlayMesh]:
+        if scene.frame_current != frame:
+            scene.frame_set(frame)
+        depsgraph = context.evaluated_depsgraph_get()
+        out = []
+        for k, obj in enumerate(objects):
+            v, tri = evaluated_mesh(obj, depsgraph)
+            if len(tri):
+                out.append(OverlayMesh(obj.name, v, tri, colour=palette_colour(k), alpha=alpha))
+        return out
+
+    return meshes_at
+
+
+class DRAPECAP_OT_render_overlays(GeneratorOperatorMixin, bpy.types.Operator):
+    """Draw the posed body and skirt over every camera's footage as PNG frames and a video per camera (ESC cancels; frames written stay)"""
+
+    bl_idname = "drapecap.render_overlays"
+    bl_label = "Render Overlays"
+    bl_options = {"REGISTER"}
+
+    directory: bpy.props.StringProperty(name="Folder", subtype="DIR_PATH", default="//overlays",
+                                        description="Output folder (<camera>/<frame>.png and <camera>.mp4)")
+    objects: bpy.props.StringProperty(
+        name="Objects", description="Mesh objects to draw, comma-separated (empty: the Track panel's body and skirt "
+                                    "and the meshes its armature deforms)")
+    method: bpy.props.EnumProperty(name="Method", items=METHODS, default="FAST")
+    frame_start: bpy.props.IntProperty(name="Start", default=0, description="First frame (0: the scene's start)")
+    frame_end: bpy.props.IntProperty(name="End", default=0, description="Last frame (0: the scene's end)")
+    alpha: bpy.props.FloatProperty(name="Opacity", default=0.6, min=0.0, max=1.0)
+    outline: bpy.props.BoolProperty(name="Outline", default=True, description="Draw the model's outline")
+    write_video: bpy.props.BoolProperty(name="Video", default=True, description="Also write <camera>.mp4")
+    write_masks: bpy.props.BoolProperty(name="Masks", default=False,
+                                        description="Also write the model masks to masks/<camera>/<frame>.png")
+
+    def start(self, context):
+        scene = context.scene
+        start = self.frame_start or scene.frame_start
+        end = self.frame_end or scene.frame_end
+        if end < start:
+            raise UserError(f"empty frame range {start}-{end}")
+        if not self.directory or (self.directory.startswith("//") and not bpy.data.filepath):
+            raise UserError("give an output folder (a relative '//' folder needs the .blend to be saved)")
+        out = bpy.path.abspath(self.directory)
+        objects = resolve_objects(scene, self.objects)
+        cams = scene_cameras(scene)
+        with_footage = [o for o in cams if PROP_FOOTAGE in o]
+        if not with_footage:
+            raise UserError("no DrapeCap camera has footage: import cameras and footage first"
+                            if cams else "the scene has no DrapeCap cameras: import a calibration first")
+        for o in cams:
+            if o not in with_footage:
+                self.report({"WARNING"}, f"camera '{o.name}' has no footage: skipped")
+        cameras = [camera_from_object(o) for o in with_footage]
+        frames = list(range(start, end + 1))
+        fps = scene.render.fps / scene.render.fps_base
+        self._footage = _Footage(with_footage, cameras, frames)
+        self._frame = scene.frame_current
+        self._drawer = None
+        try:
+            writer = OverlayWriter(out, fps, video=self.write_video, masks=self.write_masks)
+        except (OSError, ValueError) as exc:
+            self._footage.close()
+            raise UserError(f"{out}: {exc}") from None
+        if self.method == "RENDER":
+            self._drawer = WorkbenchDrawer(scene, objects, cameras, self.alpha, self.outline)
+            draw = self._drawer
+        else:
+            draw = fast_drawer(mesh_reader(context, objects, self.alpha), outline=self.outline)
+        self._writer, self._out = writer, Path(out)
+        self._view_seconds: list[float] = []
+        return _reporting(overlay_frames(cameras, self._footage.read, frames, draw, writer)), len(frames)
+
+    def consume(self, context, item: OverlayFrame) -> None:
+        self._view_seconds.extend(item.seconds.values())
+        per_view = sum(item.seconds.values()) / max(1, len(item.seconds))
+        print(f"drapecap: overlay frame {item.frame}: {per_view:.3f} s per view ({self.method.lower()}), "
+              f"{item.total_seconds:.2f} s with reading and writing", flush=True)
+
+    def finish(self, context, cancelled: bool) -> None:
+        self._footage.close()
+        if self._drawer is not None:
+            self._drawer.close()
+        if context.scene.frame_current != self._frame:
+            context.scene.frame_set(self._frame)
+        if self._view_seconds:
+            mean = sum(self._view_seconds) / len(self._view_seconds)
+            self.report({"INFO"}, f"Overlays in {self._out} ({mean:.3f} s per view)"
+                        + ("" if cancelled or not self._writer.videos else
+                           f", videos: {', '.join(p.name for p in self._writer.videos.values())}"))
+
+
+def _reporting(gen):
+    """Errors of the drawing (bad meshes, unwritable files) end the run as a reported UserError."""
+    try:
+        yield from gen
+    except (ValueError, OSError, FootageError) as exc:
+        raise UserError(str(exc)) from None
+
+
+CLASSES = (DRAPECAP_OT_render_overlays,)
