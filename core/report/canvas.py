@@ -23,10 +23,10 @@ def bgr(hex_colour: str) -> tuple[int, int, int]:
 
 
 def finite_runs(points: np.ndarray) -> list[np.ndarray]:
-    """Split (N, 2) points at rows holding a NaN: the runs of two or more finite points."""
+    """Split (N, 2) points at rows holding a NaN: the runs of consecutive finite points (single ones too)."""
     ok = np.all(np.isfinite(points), axis=1)
     edges = np.flatnonzero(np.diff(np.concatenate([[0], ok.astype(np.int8), [0]])))
-    return [points[a:b] for a, b in zip(edges[::2], edges[1::2]) if b - a >= 2]
+    return [points[a:b] for a, b in zip(edges[::2], edges[1::2])]
 
 
 def dashes(points: np.ndarray, on: float, off: float) -> list[np.ndarray]:
@@ -47,9 +47,16 @@ def dashes(points: np.ndarray, on: float, off: float) -> list[np.ndarray]:
 
 def polyline(img: np.ndarray, points: np.ndarray, colour: str, thickness: int = 2,
              dash: tuple[float, float] | None = None) -> None:
-    """Draw (N, 2) pixel points as an anti-aliased line (broken at NaN rows; dashed as (on, off) px)."""
+    """Draw (N, 2) pixel points as an anti-aliased line (broken at NaN rows; dashed as (on, off) px).
+
+    A point with no finite neighbour is drawn as a dot of the line's width plus two pixels.
+    """
     pieces = []
     for run in finite_runs(np.asarray(points, dtype=np.float64)):
+        if len(run) == 1:
+            centre = tuple(int(c) for c in np.round(run[0] * (1 << _SHIFT)))
+            cv2.circle(img, centre, (thickness + 2) << _SHIFT >> 1, bgr(colour), -1, cv2.LINE_AA, _SHIFT)
+            continue
         pieces += dashes(run, *dash) if dash else [run]
     fixed = [np.round(p * (1 << _SHIFT)).astype(np.int32).reshape(-1, 1, 2) for p in pieces]
     if fixed:

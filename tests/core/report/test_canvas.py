@@ -18,10 +18,10 @@ class TestBgr:
 
 
 class TestFiniteRuns:
-    def test_split_at_nan_and_single_points_dropped(self):
+    def test_split_at_nan(self):
         p = np.array([[0, 0], [1, 1], [np.nan, np.nan], [3, 3], [np.nan, 0], [5, 5], [6, 6], [7, 7.0]])
         runs = finite_runs(p)
-        assert [r[:, 0].tolist() for r in runs] == [[0.0, 1.0], [5.0, 6.0, 7.0]]
+        assert [r[:, 0].tolist() for r in runs] == [[0.0, 1.0], [3.0], [5.0, 6.0, 7.0]]
 
 
 class TestDashes:
@@ -49,6 +49,13 @@ class TestPolyline:
         img = np.full((40, 80, 3), 255, np.uint8)
         polyline(img, np.array([[5.0, 20.0], [30.0, 20.0], [np.nan, np.nan], [50.0, 20.0], [75.0, 20.0]]), "#000000")
         assert img[20, 20].max() == 0 and img[20, 40].min() == 255
+
+    def test_isolated_point_is_a_dot(self):
+        img = np.full((40, 80, 3), 255, np.uint8)
+        polyline(img, np.array([[np.nan, np.nan], [40.0, 20.0], [np.nan, np.nan]]), "#000000", thickness=2)
+        rows, cols = np.nonzero(img.min(axis=2) < 128)
+        assert img[20, 40].max() == 0 and rows.ptp() <= 4 and cols.ptp() <= 4
+        assert abs(rows.mean() - 20) < 0.5 and abs(cols.mean() - 40) < 0.5
 
 
 class TestVerticalText:

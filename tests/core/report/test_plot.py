@@ -109,6 +109,16 @@ class TestPlotAngles:
         assert in_area(inside(u_in)).size > 0
         assert in_area(inside(u_gap)).size == 0  # no line drawn across the untracked frames
 
+    def test_single_frame_is_a_dot(self, tmp_path):
+        path = tmp_path / "one.png"
+        one = {k: v[:1] for k, v in TRACKED.items()}
+        layout = plot_angles(path, FRAMES[:1], one, "one", size=(600, 400))
+        img = read_rgb(path)
+        box = layout["knee_flexion"]
+        u, v = box.to_pixel(FRAMES[:1], one["knee_flexion_L"])
+        assert box.xlim == (FRAMES[0] - 1.0, FRAMES[0] + 1.0)
+        assert np.abs(colour_rows(img, int(round(u[0])), SIDE_COLOURS["L"]) - v[0]).min() <= 1
+
     def test_bad_input(self, tmp_path):
         with pytest.raises(PlotError, match="no column 'hip_flexion_R'"):
             plot_angles(tmp_path / "a.png", FRAMES, {k: v for k, v in TRACKED.items() if k != "hip_flexion_R"}, "x")
