@@ -36,7 +36,8 @@ def skinned_meshes(arm: bpy.types.Object) -> list[bpy.types.Object]:
 
 
 def export_range(arm: bpy.types.Object, frame_start: int, frame_end: int) -> tuple[int, int]:
-    """The frames to bake: ``frame_start..frame_end`` where given (non-zero), else the tracked frames' span.
+    """The frames to bake: ``frame_start``/``frame_end`` where given (non-zero), else the tracked frames' span
+    (FBX bakes every frame of the range: frames missing inside it are the curves' interpolation).
 
     Raises ResultsError when neither gives a frame or the range is empty.
     """
@@ -120,7 +121,10 @@ class DRAPECAP_OT_export_fbx(_ExportOperator, bpy.types.Operator):
         finally:
             Path(partial).unlink(missing_ok=True)
         with_meshes = f" with {len(meshes)} skinned mesh(es)" if meshes else ""
-        return f"wrote {path}{with_meshes} (frames {start}..{end})"
+        tracked = set(tracked_frames(arm))
+        between = sum(f not in tracked for f in range(start, end + 1)) if tracked else 0
+        note = f"; {between} untracked frame(s) in the range are Blender's interpolation" if between else ""
+        return f"wrote {path}{with_meshes} (frames {start}..{end}{note})"
 
 
 CLASSES = (DRAPECAP_OT_export_fbx,)

@@ -15,7 +15,8 @@ from ..core.report import PlotError, ReportError, build_report, plot_angles, wri
 from ..core.rig.bone_map import load_bone_map
 from ..core.take import read_angles_csv
 from ..core.take.errors import TakeError
-from .results import ResultsError, _armature, _ResultsOperator, action_fcurves, chain_angle_table, scene_fps, tracked_frames
+from .results import (ResultsError, _armature, _ResultsOperator, action_fcurves, chain_angle_table, scene_fps,
+                      tracked_frames)
 from .rig_data import load_subject, read_chain_pose
 from .track import PROP_CONFIDENCE, PROP_ERROR
 

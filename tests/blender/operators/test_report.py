@@ -86,7 +86,8 @@ class TestExportReport:
         with pytest.raises(RuntimeError, match="does not exist"):
             bpy.ops.drapecap.export_report(armature=arm.name, directory=str(tmp_path / "no" / "out"))
         with pytest.raises(RuntimeError, match=r"missing\.csv: cannot read"):
-            bpy.ops.drapecap.export_report(armature=arm.name, directory=str(out), truth_csv=str(tmp_path / "missing.csv"))
+            bpy.ops.drapecap.export_report(armature=arm.name, directory=str(out),
+                                           truth_csv=str(tmp_path / "missing.csv"))
         short = tmp_path / "short.csv"
         write_angles_csv(short, np.array([1, 2]), 60.0, {c: np.zeros(2) for c in _angle_columns()})
         with pytest.raises(RuntimeError, match=r"short\.csv: no truth for tracked frame\(s\) 3, 5"):
@@ -132,8 +133,9 @@ class TestTrackedTake:
         a, b = prepare_scene(spec)
         assert bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], icp_iterations=2) == {"FINISHED"}
         arm = bpy.data.objects[spec["armature"]]
-        assert bpy.ops.drapecap.export_report(armature=arm.name, directory=str(tmp_path),
-                                              truth_csv=str(spec["truth_angles"]), take_name="tiny walk") == {"FINISHED"}
+        result = bpy.ops.drapecap.export_report(armature=arm.name, directory=str(tmp_path),
+                                                truth_csv=str(spec["truth_angles"]), take_name="tiny walk")
+        assert result == {"FINISHED"}
         r = json.loads((tmp_path / "report.json").read_text())
         subject, _ = load_subject(arm)
         frames = list(range(a, b + 1))
@@ -141,7 +143,8 @@ class TestTrackedTake:
         want = evaluate_poses(subject, frames, poses, spec["truth_angles"])  # the demo's figures, both legs pooled
         cols = r["accuracy"]["columns"]
         for base in ("knee_flexion", "hip_flexion", "ankle_dorsiflexion"):
-            assert np.mean([cols[f"{base}_L"]["mean"], cols[f"{base}_R"]["mean"]]) == pytest.approx(want[f"{base}_mean"])
+            pooled = np.mean([cols[f"{base}_L"]["mean"], cols[f"{base}_R"]["mean"]])
+            assert pooled == pytest.approx(want[f"{base}_mean"])
         assert len(r["accuracy"]["lost_frames"]) == want["lost_frames"]
         assert 0.0 < r["silhouette_iou"]["mean"] <= 1.0 and r["frames"]["count"] == len(frames)
         print("tracked tiny walk report:\n" + (tmp_path / "report.md").read_text())

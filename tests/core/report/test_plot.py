@@ -123,7 +123,8 @@ class TestPlotAngles:
         with pytest.raises(PlotError, match="no column 'hip_flexion_R'"):
             plot_angles(tmp_path / "a.png", FRAMES, {k: v for k, v in TRACKED.items() if k != "hip_flexion_R"}, "x")
         with pytest.raises(PlotError, match=r"truth angles: column 'knee_flexion_L' has 3 values for 80 frames"):
-            plot_angles(tmp_path / "a.png", FRAMES, TRACKED, "x", truth=(FRAMES, {**TRUTH, "knee_flexion_L": [1, 2, 3]}))
+            plot_angles(tmp_path / "a.png", FRAMES, TRACKED, "x",
+                        truth=(FRAMES, {**TRUTH, "knee_flexion_L": [1, 2, 3]}))
         with pytest.raises(PlotError, match="does not exist"):
             plot_angles(tmp_path / "no" / "a.png", FRAMES, TRACKED, "x")
         with pytest.raises(PlotError, match="must increase"):
