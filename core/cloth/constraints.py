@@ -49,11 +49,36 @@ def free_edge_stretch(P: np.ndarray, fixed: np.ndarray, rest_vertical: np.ndarra
     return float(ratios.max()) if ratios.size else 1.0
 
 
+def _check_weights(weights: np.ndarray, shape: tuple[int, int], label: str) -> np.ndarray:
+    w = np.asarray(weights, dtype=np.float64)
+    if w.shape != shape or np.any(w < 0):
+        raise ValueError(f"reconstrain: {label} must be (R, C) = {shape} and >= 0")
+    return w
+
+
+def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
+                     max_stretch: float, target: float) -> list[tuple]:
+    """Per colour group: end indices, squared threshold (inf where neither end moves), projection
+    target length, 1 / rest, and the two ends' shares of a correction."""
+    groups = []
+    for ia, ib, kind, ir in _edge_groups(R, C):
+        rest = (rest_horizontal if kind == "h" else rest_vertical)[ir]
+        wa, wb = w[ia], w[ib]
+        wsum = wa + wb
+        movable = wsum > 0
+        share = np.where(movable, wsum, 1.0)
+        groups.append((ia, ib, np.where(movable, (max_stretch * rest) ** 2, np.inf), target * rest,
+                       1.0 / rest, (wa / share)[..., None], (wb / share)[..., None]))
+    return groups
+
+
 def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 rest_horizontal: np.ndarray, max_stretch: float = 1.1,
                 max_iterations: int = 100, target: float | None = None,
                 collider: Collider | None = None, margin: float = 0.0,
-                stall: int = 5, distance: np.ndarray | None = None) -> tuple[np.ndarray, int]:
+                stall: int = 5, distance: np.ndarray | None = None,
+                max_move: float | None = None,
+                stall_weights: np.ndarray | None = None, relaxation: float = 1.0) -> tuple[np.ndarray, int]:
     """Pull stretched free edges of a (R, C, 3) grid back to rest length.
 
     Args:
@@ -71,6 +96,16 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             particle whose bound minus its motion stays above ``margin`` is not queried.
         stall: stop when the summed excess stretch of the violated edges has not dropped by 1 %
             over this many sweeps.
+        max_move: with a collider, how far a particle may move in one sweep beyond its known
+            distance to the body (``distance``, updated as it moves), metres; default: the
+            push-out depth bound minus ``margin``, so that no sweep carries a particle through the
+            body's surface deeper than the push-out looks (a pull across a limb is stopped at it).
+        stall_weights: optional (R, C) weights that replace ``weights`` once the worst edge has
+            not shortened by 1 % over ``stall`` sweeps (the sweeps then go on within the same
+            budget); e.g. contacts allowed to slide.
+        relaxation: over-relaxation factor of each projection, in (0, 2) (1 = plain
+            projection onto ``target``; above 1 an edge is pulled a little shorter, which
+            compression allows, and the sweeps converge faster).
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
     """
@@ -83,45 +118,59 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     if not 1.0 <= target <= max_stretch:
         raise ValueError(f"reconstrain: target {target} must lie in [1, max_stretch={max_stretch}]")
     X = np.array(P, dtype=np.float64)
-    w = np.asarray(weights, dtype=np.float64)
-    if w.shape != (R, C) or np.any(w < 0):
-        raise ValueError(f"reconstrain: weights must be (R, C) = {(R, C)} and >= 0")
-    groups = []
-    for ia, ib, kind, ir in _edge_groups(R, C):
-        rest = (rest_horizontal if kind == "h" else rest_vertical)[ir]
-        wa, wb = w[ia], w[ib]
-        wsum = wa + wb
-        groups.append((ia, ib, rest, wa[..., None], wb[..., None], wsum > 0, np.where(wsum > 0, wsum, 1.0)))
+    w = _check_weights(weights, (R, C), "weights")
+    w_stall = None if stall_weights is None else _check_weights(stall_weights, (R, C), "stall_weights")
+    if not 0 < relaxation < 2:
+        raise ValueError(f"reconstrain: relaxation {relaxation} must lie in (0, 2)")
+    if max_move is None:
+        max_move = _PUSH_BOUND - margin
+    groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target)
     lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)
     sweeps = 0
-    history: list[float] = []
+    history: list[float] = []  # summed excess stretch per sweep
+    worsts: list[float] = []  # largest stretch ratio per sweep
     for sweeps in range(1, max_iterations + 1):
         changed = False
-        excess = 0.0
+        excess = worst = 0.0
         if collider is not None:
             X0 = X.copy()
-        for ia, ib, rest, wa, wb, movable, wsum in groups:
+        for ia, ib, limit2, goal, inv_rest, ka, kb in groups:
             A, B = X[ia], X[ib]  # views into X
             d = B - A
-            L = np.sqrt(np.einsum("...k,...k->...", d, d))
-            bad = (L > max_stretch * rest) & movable
+            L2 = np.einsum("...k,...k->...", d, d)
+            bad = L2 > limit2
             if not bad.any():
                 continue
             changed = True
-            excess += float(np.sum(L[bad] / rest[bad] - max_stretch))
-            f = np.where(bad, (L - target * rest) / (np.where(bad, L, 1.0) * wsum), 0.0)[..., None] * d
-            A += wa * f
-            B -= wb * f
+            L = np.sqrt(L2)
+            ratio = (L * inv_rest)[bad]
+            excess += float(ratio.sum()) - max_stretch * ratio.size
+            worst = max(worst, float(ratio.max()))
+            f = np.where(bad, relaxation * (1.0 - goal / L), 0.0)[..., None] * d
+            A += ka * f
+            B -= kb * f
         if not changed:
             return X, sweeps - 1
         history.append(excess)
-        if len(history) > stall and excess > (1.0 - 1e-2) * history[-1 - stall]:
+        worsts.append(worst)
+        if w_stall is not None and len(worsts) > stall and worst > (1.0 - 1e-2) * worsts[-1 - stall]:
+            # the worst edge no longer shortens: switch to the stall weights
+            groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target)
+            w_stall, history, worsts = None, [], []
+        elif len(history) > stall and excess > (1.0 - 1e-2) * history[-1 - stall]:
             break  # stalled: the remaining constraints are infeasible (or nearly so)
         if collider is not None:
-            lower -= np.linalg.norm(X - X0, axis=-1)
-            check = np.any(X != X0, axis=-1) & (lower < margin)
+            D = X - X0
+            n = np.sqrt(np.einsum("...k,...k->...", D, D))
+            reach = np.maximum(lower, 0.0) + max_move
+            far = n > reach
+            if far.any():
+                X[far] = X0[far] + D[far] * (reach[far] / n[far])[:, None]
+                n[far] = reach[far]
+            lower -= n
+            check = (n > 0) & (lower < margin)
             if check.any():
                 before = X[check]
-                X[check] = collider.push_out(before, margin, passes=1, upper_bound=margin + _PUSH_BOUND)
+                X[check] = collider.push_out(before, margin, passes=1, upper_bound=margin + max_move + 1e-3)
                 lower[check] = margin  # pushed ones sit at the margin, the others are farther
     return X, sweeps

@@ -22,7 +22,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kinematics.twist import exp_so3
 from .collision import Collider
 from .frame import horizontal
 from .params import DrapeParams
@@ -63,6 +62,14 @@ class DrapeState:
                           self.exact.copy(), self.iterations)
 
 
+def _rotate_about(rel: np.ndarray, axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """(n, 3) vectors ``rel`` rotated about unit axes (n, 3) by angles (n,) radians (Rodrigues)."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    kxr = np.cross(axis, rel)
+    kr = np.einsum("ij,ij->i", axis, rel)[:, None]
+    return rel * c + kxr * s + axis * (kr * (1.0 - c))
+
+
 def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.ndarray,
                     mask: np.ndarray) -> np.ndarray:
     """(n, 3) new positions of the particles ``P[mask]`` rotated about their segment's pivot.
@@ -70,10 +77,9 @@ def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.nd
     Args:
         axis: (S, 3) unit axes; angle: (S,) radians; mask: (R, C) particles to move.
     """
-    Rm = exp_so3(axis * angle[:, None])
     s = seg.seg[mask]
-    rel = P[mask] - seg.pivot[s]
-    return seg.pivot[s] + np.einsum("nij,nj->ni", Rm[s], rel)
+    pivot = seg.pivot[s]
+    return pivot + _rotate_about(P[mask] - pivot, axis[s], angle[s])
 
 
 def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angle: np.ndarray,

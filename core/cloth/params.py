@@ -21,6 +21,8 @@ class DrapeParams:
         reconstrain_iterations: cap on the constraint-projection sweeps.
         reconstrain_target: ratio to rest a stretched edge is pulled back to; None = halfway
             between 1 and ``max_stretch`` (converges better); 1.0 = the paper's "minimal distance".
+        reconstrain_relaxation: over-relaxation of the constraint projections (1 = plain
+            Gauss-Seidel; 1.4 converges in about half the sweeps on the benchmark poses).
         margin: after draping, particles (except the pinned waistband) are pushed to signed
             distance >= margin.
         lift_step_deg, lift_max_deg: a skirt column whose initial shape cuts into the posed body
@@ -28,6 +30,10 @@ class DrapeParams:
         query_bound: distance queries during the iterations stop at this distance (must exceed
             the largest per-step particle motion plus ``threshold``).
         up: (3,) unit world up (gravity is -up).
+        contact_slide: inverse mass (0..1) given to the fixed particles touching the body (not the
+            waistband) once reconstraining of the free particles alone stalls: the contacts then
+            slide over the skin (kept outside it) instead of holding the free cloth between them
+            stretched; 0 = the paper's free-particles-only reconstraining.
     """
 
     threshold: float = 0.01
@@ -36,11 +42,13 @@ class DrapeParams:
     max_stretch: float = 1.1
     reconstrain_iterations: int = 30
     reconstrain_target: float | None = None
+    reconstrain_relaxation: float = 1.4
     margin: float = 0.002
     lift_step_deg: float = 5.0
     lift_max_deg: float = 120.0
     query_bound: float = 0.08
     up: np.ndarray = field(default_factory=lambda: WORLD_UP.copy())
+    contact_slide: float = 0.3
 
     def __post_init__(self) -> None:
         for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):
@@ -51,6 +59,11 @@ class DrapeParams:
             raise ValueError(f"DrapeParams: max_stretch must be >= 1, got {self.max_stretch}")
         if self.iterations < 0 or self.reconstrain_iterations < 0:
             raise ValueError("DrapeParams: iteration counts must be >= 0")
+        if not 0 < self.reconstrain_relaxation < 2:
+            raise ValueError("DrapeParams: reconstrain_relaxation must be in (0, 2), got "
+                             f"{self.reconstrain_relaxation}")
+        if not 0 <= self.contact_slide <= 1:
+            raise ValueError(f"DrapeParams: contact_slide must be in [0, 1], got {self.contact_slide}")
         if not 0 <= self.margin < self.threshold:
             raise ValueError(f"DrapeParams: margin must be in [0, threshold), got {self.margin}")
         up = np.asarray(self.up, dtype=np.float64).reshape(3)

@@ -165,12 +165,20 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
     """Reconstrain the free particles (Fig. 8), keeping them out of the body, then push every
     unpinned particle (fixed ones too) to ``margin`` outside it.
 
+    When the free particles alone cannot meet the threshold (contacts farther apart than the cloth
+    between them allows), the contacts get ``params.contact_slide`` as inverse mass and slide.
+
     Returns positions (R, C, 3) and the number of constraint sweeps.
     """
-    P, sweeps = reconstrain(state.P, ~state.fixed, rest_vertical, rest_horizontal, params.max_stretch,
+    free = (~state.fixed).astype(np.float64)
+    slide = None
+    if params.contact_slide > 0:
+        slide = np.where(state.fixed & ~state.pinned, params.contact_slide, free)
+    P, sweeps = reconstrain(state.P, free, rest_vertical, rest_horizontal, params.max_stretch,
                             params.reconstrain_iterations, params.reconstrain_target,
                             collider=body, margin=params.margin,
-                            distance=state.sd)
+                            distance=state.sd, stall_weights=slide,
+                            relaxation=params.reconstrain_relaxation)
     movable = ~state.pinned
     P[movable] = body.push_out(P[movable], params.margin)
     return P, sweeps
