@@ -162,6 +162,12 @@ class WorkbenchDrawer:
         # per view: render camera object, overscan (w, h), pixel aspect (x, y), distortion maps or None
         self._views: list[tuple[bpy.types.Object, tuple[int, int], tuple[float, float],
                                 tuple[np.ndarray, np.ndarray] | None]] = []
+        # overscan cameras and lens maps first: a lens that cannot be rendered is refused before any change
+        self._plan = []
+        for cam in cameras:
+            over, pad = overscan_camera(cam)
+            self._plan.append((replace(over, name=f"{cam.name}_overlay"),
+                               distortion_maps(cam, pad) if cam.has_distortion else None))
         self._dir = tempfile.TemporaryDirectory(prefix="drapecap-overlay-")
         self._png = str(Path(self._dir.name) / "view.png")
         self._applied = False
@@ -192,13 +198,12 @@ class WorkbenchDrawer:
                 st.set(obj, "hide_render", True)
         coll = bpy.data.collections.new(RENDER_COLLECTION)
         scene.collection.children.link(coll)
-        for cam in self.cameras:
-            over, pad = overscan_camera(cam)
-            obj = create_camera_object(replace(over, name=f"{cam.name}_overlay"), coll)
+        for over, maps in self._plan:
+            obj = create_camera_object(over, coll)
             aspect = tuple(float(v) for v in obj["drapecap_pixel_aspect"])
             for key in list(obj.keys()):  # a plain render camera, not listed as a DrapeCap camera
                 del obj[key]
-            self._views.append((obj, over.size, aspect, distortion_maps(cam, pad) if cam.has_distortion else None))
+            self._views.append((obj, over.size, aspect, maps))
         bpy.context.view_layer.update()
 
     def render_rgba(self, index: int) -> np.ndarray:
@@ -296,19 +301,29 @@ class DRAPECAP_OT_render_overlays(GeneratorOperatorMixin, bpy.types.Operator):
         cameras = [camera_from_object(o) for o in with_footage]
         frames = list(range(start, end + 1))
         fps = scene.render.fps / scene.render.fps_base
-        self._footage = _Footage(with_footage, cameras, frames)
-        self._frame = scene.frame_current
         self._drawer = None
+        if self.method == "RENDER":
+            try:
+                self._drawer = WorkbenchDrawer(scene, objects, cameras, self.alpha, self.outline)
+            except ValueError as exc:
+                raise UserError(str(exc)) from None
+            draw = self._drawer
+        else:
+            draw = fast_drawer(mesh_reader(context, objects, self.alpha), outline=self.outline)
+        try:
+            self._footage = _Footage(with_footage, cameras, frames)
+        except UserError:
+            if self._drawer is not None:
+                self._drawer.close()
+            raise
+        self._frame = scene.frame_current
         try:
             writer = OverlayWriter(out, fps, video=self.write_video, masks=self.write_masks)
         except (OSError, ValueError) as exc:
             self._footage.close()
+            if self._drawer is not None:
+                self._drawer.close()
             raise UserError(f"{out}: {exc}") from None
-        if self.method == "RENDER":
-            self._drawer = WorkbenchDrawer(scene, objects, cameras, self.alpha, self.outline)
-            draw = self._drawer
-        else:
-            draw = fast_drawer(mesh_reader(context, objects, self.alpha), outline=self.outline)
         self._writer, self._out = writer, Path(out)
         self._view_seconds: list[float] = []
         return _reporting(overlay_frames(cameras, self._footage.read, frames, draw, writer)), len(frames)

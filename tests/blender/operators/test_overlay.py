@@ -4,7 +4,9 @@ the render path's convention; files; cancel; bad input; the scene is left as it 
 from __future__ import annotations
 
 import json
+import shutil
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import cv2
@@ -21,6 +23,7 @@ from ..addon.test_panels import FakeLayout  # noqa: E402
 from ..conftest import scene_snapshot  # noqa: E402
 
 IOU_MIN = 0.9
+STRONG_DIST = np.array([-0.3, 0.08, 0.0, 0.0])  # the generator's k1 is -0.05..-0.08: too mild to tell apart
 
 
 @pytest.fixture(scope="module")
@@ -34,10 +37,31 @@ def take(tmp_path_factory, registered):
     return path, render_masks(path)
 
 
+@pytest.fixture(scope="module")
+def strong_take(take, tmp_path_factory):
+    """The same take with a strong barrel lens in its calibration, and truth masks rendered through it
+    (sample_scenes' own overscan render + remap). Only the masks are compared, so the footage can stay."""
+    from drapecap.core.calibration.export import export_pose2sim
+    from drapecap.core.calibration.load import load_calibration
+    from drapecap.sample_scenes.masks import render_masks
+
+    copy = tmp_path_factory.mktemp("strong") / "dance"
+    shutil.copytree(take[0], copy)
+    cams = [replace(c, dist=STRONG_DIST) for c in load_calibration(copy / "calibration.toml").cameras]
+    export_pose2sim(cams, copy / "calibration.toml")
+    return copy, render_masks(copy)
+
+
 def open_truth(path: Path):
-    """truth.blend (armature, body, baked cloth skirt, DrapeCap cameras) with the take's footage imported."""
+    """truth.blend (armature, body, baked cloth skirt, DrapeCap cameras) with the take's footage imported;
+    the camera objects take the take's calibration.toml (which the strong-lens copy changes)."""
+    from drapecap.core.calibration.load import load_calibration
+    from drapecap.operators.scene_cameras import write_camera
+
     m = read_manifest(path)
     bpy.ops.wm.open_mainfile(filepath=str(path / m.truth.blend))
+    for cam in load_calibration(path / m.calibration).cameras:
+        write_camera(bpy.data.objects[cam.name], cam)
     mapping = {cam: str((path / c.footage.format(frame=m.frame_start)).parent) for cam, c in m.cameras.items()}
     offsets = {cam: 1 - m.frame_start for cam in m.cameras}
     assert bpy.ops.drapecap.import_footage(mapping=json.dumps(mapping), offsets=json.dumps(offsets)) == {"FINISHED"}
@@ -106,6 +130,36 @@ class TestRenderOverlays:
             assert n == len(frames)
         assert not [p.name for p in out.rglob(".*")]                 # no temporary files left
         assert render_state(scene) == before and snapshot_without_render_result() == snapshot
+
+    def test_a_strong_lens_is_honoured(self, strong_take, tmp_path):
+        """With k1 = -0.3 both paths still match the truth, and clearly better than drawing without the
+        distortion (which still reaches IoU ~0.97: the subject stays near the image centre)."""
+        from drapecap.core.overlay import draw_overlay
+        from drapecap.operators.overlay import mesh_reader
+        from drapecap.operators.scene_cameras import camera_from_object
+
+        path, truth = strong_take
+        m = open_truth(path)
+        iou = {}
+        for method in ("FAST", "RENDER"):
+            assert run(m, tmp_path / method, method)[0] == {"FINISHED"}
+            iou[method] = {k: (read_mask(tmp_path / method, *k) & t).sum() / (read_mask(tmp_path / method, *k) | t).sum()
+                           for k, t in truth.items()}
+        meshes_at = mesh_reader(bpy.context, [bpy.data.objects[m.body], bpy.data.objects[m.skirt]], 0.5)
+        iou["pinhole"] = {}
+        for (cam, f), t in truth.items():
+            c = camera_from_object(bpy.data.objects[cam])
+            assert np.array_equal(c.dist, STRONG_DIST)
+            blank = np.zeros((c.size[1], c.size[0], 3), np.uint8)
+            mask = draw_overlay(blank, replace(c, dist=np.zeros(0)), meshes_at(f)).mask
+            iou["pinhole"][(cam, f)] = (mask & t).sum() / (mask | t).sum()
+        print("k1 = -0.3: IoU min / mean", {k: (round(float(min(v.values())), 4), round(float(np.mean(list(v.values()))), 4))
+                                           for k, v in iou.items()})
+        assert min(iou["FAST"].values()) >= IOU_MIN and min(iou["RENDER"].values()) >= IOU_MIN
+        error = {n: np.array([1.0 - v[k] for k in truth]) for n, v in iou.items()}   # fraction of wrong pixels
+        assert np.all(error["FAST"] < error["pinhole"]) and np.all(error["RENDER"] < error["pinhole"])
+        assert error["FAST"].mean() < 0.6 * error["pinhole"].mean()    # measured 0.50
+        assert error["RENDER"].mean() < 0.75 * error["pinhole"].mean()  # measured 0.64
 
     def test_render_and_fast_paths_agree_on_a_triangle_with_distortion(self, scene, tmp_path):
         """A single triangle rendered by Workbench lands on the pixels the fast path (pinned to
@@ -183,6 +237,17 @@ class TestRenderOverlays:
         with pytest.raises(RuntimeError, match=message):
             bpy.ops.drapecap.render_overlays(**args)
         assert not (tmp_path / "bad").exists()
+
+    def test_a_lens_the_render_cannot_cover_is_refused_before_anything_is_written(self, take, tmp_path):
+        from drapecap.operators.scene_cameras import camera_from_object, write_camera
+
+        m = open_truth(take[0])
+        obj = bpy.data.objects["cam_02"]
+        write_camera(obj, replace(camera_from_object(obj), dist=np.array([-2.5, 0.0, 0.0, 0.0])))
+        before = render_state(bpy.context.scene)
+        with pytest.raises(RuntimeError, match="camera 'cam_02': dist cannot be inverted at the image border"):
+            run(m, tmp_path / "fold", "RENDER")
+        assert not (tmp_path / "fold").exists() and render_state(bpy.context.scene) == before
 
     def test_scene_without_footage(self, scene, tmp_path):
         with pytest.raises(RuntimeError, match="no objects to draw"):
