@@ -161,14 +161,18 @@ class TestRenderOverlays:
         assert error["FAST"].mean() < 0.6 * error["pinhole"].mean()    # measured 0.50
         assert error["RENDER"].mean() < 0.75 * error["pinhole"].mean()  # measured 0.64
 
-    def test_render_and_fast_paths_agree_on_a_triangle_with_distortion(self, scene, tmp_path):
+    @pytest.mark.parametrize("dist, max_shift", [((), 0.1), ((-0.25, 0.06, 0.0, 0.0), 0.2)])
+    def test_render_and_fast_paths_agree_on_a_triangle(self, scene, dist, max_shift):
         """A single triangle rendered by Workbench lands on the pixels the fast path (pinned to
-        Camera.project in tests/core/overlay) fills: they differ only on the outline."""
+        Camera.project in tests/core/overlay) fills: they differ only on the outline, and the centroids agree
+        to a fraction of the half pixel a convention error would cost. Measured shifts: (0.036, 0.073) px
+        pinhole (Workbench's own rasterisation), (0.131, 0.042) px with the lens (bilinear remap of the
+        render's edge pixels)."""
         from drapecap.operators.overlay import WorkbenchDrawer
         from drapecap.operators.scene_cameras import create_camera_object
 
         K = np.array([[260.0, 0, 161.3], [0, 260.0, 118.6], [0, 0, 1]])
-        cam = Camera("cam_t", K, np.array([-0.25, 0.06, 0.0, 0.0]), np.eye(3), np.zeros(3), (320, 240))
+        cam = Camera("cam_t", K, np.array(dist), np.eye(3), np.zeros(3), (320, 240))
         create_camera_object(cam, scene.collection, scene)
         X = np.array([[-0.9, -0.55, 2.0], [0.85, -0.35, 2.2], [-0.2, 0.7, 1.8]])
         me = bpy.data.meshes.new("tri")
@@ -186,9 +190,11 @@ class TestRenderOverlays:
         outline = cv2.dilate(fast.astype(np.uint8), np.ones((3, 3), np.uint8)) != cv2.erode(
             fast.astype(np.uint8), np.ones((3, 3), np.uint8))
         off = (rendered != fast) & ~outline
+        shift = np.argwhere(rendered).mean(axis=0) - np.argwhere(fast).mean(axis=0)   # (rows, columns) px
         print(f"render vs fast triangle: IoU {iou:.4f}, {int((rendered != fast).sum())} differing pixels "
-              f"of {int(fast.sum())}, {int(off.sum())} off the outline")
+              f"of {int(fast.sum())}, {int(off.sum())} off the outline, centroid shift {np.round(shift, 4)} px")
         assert fast.sum() > 5000 and iou > 0.99 and not off.any()
+        assert np.abs(shift).max() < max_shift   # a half-pixel convention error would shift it by 0.5 px
         assert "tri_overlay" not in bpy.data.objects and "cam_t_overlay" not in bpy.data.objects
 
     def test_cancel_keeps_the_frames_written_and_writes_no_video(self, take, tmp_path, monkeypatch):
