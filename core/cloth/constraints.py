@@ -25,14 +25,19 @@ _PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into
 
 
 def _edge_groups(R: int, C: int) -> list[tuple[tuple, tuple, str, tuple]]:
-    """Colour groups of grid edges as slice pairs into (R, C, ...) arrays; no particle is in two
-    edges of a group.  Each item: (index of end a, index of end b, 'h' or 'v', index of the rest)."""
+    """Colour groups of grid edges as index pairs into (R, C, ...) arrays; no particle is in two
+    edges of a group.  Each item: (index of end a, index of end b, 'h' or 'v', index of the rest).
+    End a is always a slice (a view); end b is a slice too except for the odd ring edges of an
+    even ring, which include the wrap-around edge (C-1, 0) and index end b by a column list."""
     full = slice(None)
     last = C - C % 2  # even pairs (0, 1), (2, 3), ... below this column
-    return [
-        ((full, slice(0, last, 2)), (full, slice(1, last, 2)), "h", (full, slice(0, last, 2))),
-        ((full, slice(1, C - 1, 2)), (full, slice(2, C, 2)), "h", (full, slice(1, C - 1, 2))),
-        ((full, slice(C - 1, C)), (full, slice(0, 1)), "h", (full, slice(C - 1, C))),  # wrap
+    groups = [((full, slice(0, last, 2)), (full, slice(1, last, 2)), "h", (full, slice(0, last, 2)))]
+    if C % 2 == 0:  # odd pairs (1, 2), ..., (C-1, 0): disjoint from each other
+        groups.append(((full, slice(1, C, 2)), (full, np.r_[2:C:2, 0]), "h", (full, slice(1, C, 2))))
+    else:
+        groups += [((full, slice(1, C - 1, 2)), (full, slice(2, C, 2)), "h", (full, slice(1, C - 1, 2))),
+                   ((full, slice(C - 1, C)), (full, slice(0, 1)), "h", (full, slice(C - 1, C)))]  # wrap
+    return groups + [
         ((slice(0, R - 1, 2),), (slice(1, R, 2),), "v", (slice(0, R - 1, 2),)),
         ((slice(1, R - 1, 2),), (slice(2, R, 2),), "v", (slice(1, R - 1, 2),)),
     ]
@@ -49,6 +54,40 @@ def free_edge_stretch(P: np.ndarray, fixed: np.ndarray, rest_vertical: np.ndarra
     return float(ratios.max()) if ratios.size else 1.0
 
 
+def contacts_too_far(P: np.ndarray, fixed: np.ndarray, rest_vertical: np.ndarray,
+                     rest_horizontal: np.ndarray, max_stretch: float) -> bool:
+    """True when two fixed particles of a ring (cyclically) or of a column, with only free
+    particles between them, are farther apart than ``max_stretch`` times the rest length of the
+    chain between them: no motion of the free particles alone can then meet the threshold.
+
+    (A necessary condition only: the grid couples rings and columns, and the body is in the way.)
+    """
+    R, C = fixed.shape
+    i, j = np.nonzero(fixed)  # ring-major order
+    if i.size < 2:
+        return False
+    # rings: each fixed particle and the next fixed one of its ring (wrapping to the ring's first)
+    first = np.searchsorted(i, i)  # index of the first fixed particle of each one's ring
+    nxt = np.arange(1, i.size + 1)
+    nxt[-1] = 0
+    wrap = (nxt == 0) | (i[nxt] != i)
+    nxt = np.where(wrap, first, nxt)
+    jn = j[nxt]
+    gap = (jn - j) % C
+    cum = np.concatenate([np.zeros((R, 1)), np.cumsum(rest_horizontal, axis=1)], axis=1)  # (R, C + 1)
+    chain = np.where(jn > j, cum[i, jn] - cum[i, j], cum[i, C] - cum[i, j] + cum[i, jn])
+    ring = (gap >= 2) & (np.linalg.norm(P[i, jn] - P[i, j], axis=-1) > max_stretch * chain)
+    if ring.any():
+        return True
+    # columns: consecutive fixed particles of a column (no wrap)
+    jc, ic = np.nonzero(fixed.T)  # column-major order
+    same = jc[1:] == jc[:-1]
+    a, b, col = ic[:-1][same], ic[1:][same], jc[:-1][same]
+    cumv = np.concatenate([np.zeros((1, C)), np.cumsum(rest_vertical, axis=0)], axis=0)  # (R, C)
+    chain = cumv[b, col] - cumv[a, col]
+    return bool(np.any((b - a >= 2) & (np.linalg.norm(P[b, col] - P[a, col], axis=-1) > max_stretch * chain)))
+
+
 def _check_weights(weights: np.ndarray, shape: tuple[int, int], label: str) -> np.ndarray:
     w = np.asarray(weights, dtype=np.float64)
     if w.shape != shape or np.any(w < 0):
@@ -57,9 +96,10 @@ def _check_weights(weights: np.ndarray, shape: tuple[int, int], label: str) -> n
 
 
 def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
-                     max_stretch: float, target: float) -> list[tuple]:
-    """Per colour group: end indices, squared threshold (inf where neither end moves), projection
-    target length, 1 / rest, and the two ends' shares of a correction."""
+                     max_stretch: float, target: float, relaxation: float) -> list[tuple]:
+    """Per colour group: end indices, whether end b is a copy (column list), squared threshold
+    (inf where neither end moves), relaxation x target length, 1 / rest, and the two ends'
+    shares of a correction."""
     groups = []
     for ia, ib, kind, ir in _edge_groups(R, C):
         rest = (rest_horizontal if kind == "h" else rest_vertical)[ir]
@@ -67,9 +107,14 @@ def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, r
         wsum = wa + wb
         movable = wsum > 0
         share = np.where(movable, wsum, 1.0)
-        groups.append((ia, ib, np.where(movable, (max_stretch * rest) ** 2, np.inf), target * rest,
-                       1.0 / rest, (wa / share)[..., None], (wb / share)[..., None]))
+        groups.append((ia, ib, not isinstance(ib[-1], slice), np.where(movable, (max_stretch * rest) ** 2, np.inf),
+                       relaxation * target * rest, 1.0 / rest, (wa / share)[..., None], (wb / share)[..., None]))
     return groups
+
+
+def _stalled(history: list[float], window: int) -> bool:
+    """True when the best value of the last ``window`` sweeps is not 1 % below the best before."""
+    return len(history) > window and min(history[-window:]) > (1.0 - 1e-2) * min(history[:-window])
 
 
 def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
@@ -124,7 +169,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         raise ValueError(f"reconstrain: relaxation {relaxation} must lie in (0, 2)")
     if max_move is None:
         max_move = _PUSH_BOUND - margin
-    groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target)
+    groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
     lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)
     sweeps = 0
     history: list[float] = []  # summed excess stretch per sweep
@@ -134,8 +179,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         excess = worst = 0.0
         if collider is not None:
             X0 = X.copy()
-        for ia, ib, limit2, goal, inv_rest, ka, kb in groups:
-            A, B = X[ia], X[ib]  # views into X
+        for ia, ib, copy_b, limit2, goal, inv_rest, ka, kb in groups:
+            A, B = X[ia], X[ib]  # A a view into X; B a view unless copy_b
             d = B - A
             L2 = np.einsum("...k,...k->...", d, d)
             bad = L2 > limit2
@@ -146,19 +191,13 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             ratio = (L * inv_rest)[bad]
             excess += float(ratio.sum()) - max_stretch * ratio.size
             worst = max(worst, float(ratio.max()))
-            f = np.where(bad, relaxation * (1.0 - goal / L), 0.0)[..., None] * d
+            f = np.where(bad, relaxation - goal / L, 0.0)[..., None] * d
             A += ka * f
             B -= kb * f
+            if copy_b:
+                X[ib] = B
         if not changed:
             return X, sweeps - 1
-        history.append(excess)
-        worsts.append(worst)
-        if w_stall is not None and len(worsts) > stall and worst > (1.0 - 1e-2) * worsts[-1 - stall]:
-            # the worst edge no longer shortens: switch to the stall weights
-            groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target)
-            w_stall, history, worsts = None, [], []
-        elif len(history) > stall and excess > (1.0 - 1e-2) * history[-1 - stall]:
-            break  # stalled: the remaining constraints are infeasible (or nearly so)
         if collider is not None:
             D = X - X0
             n = np.sqrt(np.einsum("...k,...k->...", D, D))
@@ -170,7 +209,15 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             lower -= n
             check = (n > 0) & (lower < margin)
             if check.any():
-                before = X[check]
-                X[check] = collider.push_out(before, margin, passes=1, upper_bound=margin + max_move + 1e-3)
+                X[check] = collider.push_out(X[check], margin, passes=1, upper_bound=margin + max_move + 1e-3)
                 lower[check] = margin  # pushed ones sit at the margin, the others are farther
+        history.append(excess)
+        worsts.append(worst)
+        if w_stall is not None and (_stalled(worsts, stall) or _stalled(history, stall)):
+            # the worst edge or the summed excess no longer shrinks: switch to the stall weights
+            groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target,
+                                      relaxation)
+            w_stall, history, worsts = None, [], []
+        elif _stalled(history, stall):
+            break  # stalled: the remaining constraints are infeasible (or nearly so)
     return X, sweeps

@@ -23,7 +23,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .collision import Collider
-from .frame import horizontal
 from .params import DrapeParams
 from .segments import Segments, find_segments
 
@@ -89,32 +88,33 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     Updates ``state.P`` and ``state.sd`` in place.  Returns a (S,) mask of the segments that
     touched and a (R, C) mask of the particle of each that touched (nearest its pivot).
     """
-    active = seg.valid & (np.abs(angle) > 0)
-    mask = (seg.seg >= 0) & active[np.maximum(seg.seg, 0)]
     S = angle.shape[0]
     touched = np.zeros(S, dtype=bool)
     touch = np.zeros(state.fixed.shape, dtype=bool)
-    if not mask.any():
+    rows, cols, s_all, key_all = seg.members()
+    sel = (seg.valid & (angle != 0))[s_all]
+    if not sel.any():
         return touched, touch
-    cand = rotate_segments(state.P, seg, axis, angle, mask)
-    old = state.P[mask]
-    sd_cur = state.sd[mask]
+    r, c, s = rows[sel], cols[sel], s_all[sel]
+    old = state.P[r, c]
+    pivot = seg.pivot[s]
+    rel = old - pivot
+    cand = pivot + _rotate_about(rel, axis[s], angle[s])
+    sd_cur = state.sd[r, c]
     # a particle moving by d from signed distance >= sd stays at >= sd - d: query only the
     # particles that might come within the threshold, keep a lower bound for the others
-    lower = sd_cur - np.linalg.norm(cand - old, axis=1)
-    near = lower < params.threshold
-    sd_c = lower
+    move = cand - old
+    sd_c = sd_cur - np.sqrt(np.einsum("ij,ij->i", move, move))
+    near = sd_c < params.threshold
     if near.any():
         sd_c[near] = collider.signed_distance(cand[near], upper_bound=params.query_bound)
     exact_c = near & (sd_c < params.query_bound)
-    s = seg.seg[mask]
     contact = near & (sd_c < params.threshold)
-    alpha = np.ones(S)
     if contact.any():
-        stale = contact & ~state.exact[mask]
+        stale = contact & ~state.exact[r, c]
         if stale.any():  # the secant needs the true distance where the particle is now
             sd_cur[stale] = collider.signed_distance(old[stale])
-        key = np.where(contact, seg.key[mask], np.inf)
+        key = np.where(contact, key_all[sel], np.inf)
         best = np.full(S, np.inf)
         np.minimum.at(best, s, key)
         first = contact & (key == best[s])
@@ -123,33 +123,43 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
         num = sd_cur[contact] - 0.5 * params.threshold
         den = sd_cur[contact] - sd_c[contact]
         a_p = np.clip(np.where(den > _EPS, num / np.maximum(den, _EPS), 0.0), 0.0, 1.0)
+        alpha = np.ones(S)
         np.minimum.at(alpha, s[contact], a_p)
         touched[s[first]] = True
-        idx = np.nonzero(mask.reshape(-1))[0][first]
-        touch.reshape(-1)[idx] = True
-    a = alpha[s]
-    if np.any(a < 1.0):
-        cand = rotate_segments(state.P, seg, axis, angle * alpha, mask)
+        touch[r[first], c[first]] = True
+        a = alpha[s]
         part = a < 1.0
-        interp = np.where(near, sd_cur + a * (sd_c - sd_cur), sd_cur - np.linalg.norm(cand - old, axis=1))
-        sd_c = np.where(part, interp, sd_c)
-        exact_c &= ~part
-    state.P[mask] = cand
-    state.sd[mask] = sd_c
-    state.exact[mask] = exact_c
+        if part.any():
+            sp = s[part]
+            cand[part] = pivot[part] + _rotate_about(rel[part], axis[sp], angle[sp] * alpha[sp])
+            move = cand[part] - old[part]
+            cur = sd_cur[part]
+            sd_c[part] = np.where(near[part], cur + a[part] * (sd_c[part] - cur),
+                                  cur - np.sqrt(np.einsum("ij,ij->i", move, move)))
+            exact_c &= ~part
+    state.P[r, c] = cand
+    state.sd[r, c] = sd_c
+    state.exact[r, c] = exact_c
     return touched, touch
 
 
 def swing_axes(seg: Segments, step: float, up: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Fig. 6 joint of every segment: (S, 3) unit axes and (S,) angles (0 for segments at rest)."""
     d = seg.far - seg.pivot
-    dh = horizontal(d, up)
-    hn = np.linalg.norm(dh, axis=1)
-    phi = np.arctan2(hn, -(d @ up))  # angle from the pivot's downward vertical, [0, pi]
+    du = d @ up
+    dh = d - du[:, None] * up  # projected onto the pivot's horizontal plane
+    hn = np.sqrt(np.einsum("ij,ij->i", dh, dh))
+    phi = np.arctan2(hn, -du)  # angle from the pivot's downward vertical, [0, pi]
     rest = (hn < _EPS) | ~seg.valid
-    axis = np.cross(up, dh / np.where(rest, 1.0, hn)[:, None])
+    # up x (dh / |dh|): the horizontal direction turned by 90 degrees about up
+    axis = (dh @ _cross_matrix(up).T) / np.where(rest, 1.0, hn)[:, None]
     angle = np.where(rest, 0.0, np.minimum(step, phi))
     return axis, angle
+
+
+def _cross_matrix(u: np.ndarray) -> np.ndarray:
+    """(3, 3) matrix K with ``K @ v == u x v``."""
+    return np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
 
 
 def current_segments(state: DrapeState) -> Segments:

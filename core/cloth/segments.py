@@ -13,7 +13,7 @@ A segment rotates rigidly, so distances inside a column are preserved exactly.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -39,6 +39,16 @@ class Segments:
     key: np.ndarray
     valid: np.ndarray
     loose: bool = False
+    _members: tuple | None = field(default=None, repr=False, compare=False)
+
+    def members(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Particles in segments, in flat (ring-major) order: (n,) rings, (n,) columns, (n,)
+        segment ids and (n,) chain keys (computed once per layout)."""
+        if self._members is None:
+            R, C = self.seg.shape
+            idx = np.flatnonzero(self.seg >= 0)
+            self._members = (idx // C, idx % C, self.seg.reshape(-1)[idx], self.key.reshape(-1)[idx])
+        return self._members
 
     def refreshed(self, P: np.ndarray) -> "Segments":
         """The same layout with pivot and far-end positions re-read from (R, C, 3) positions
@@ -47,7 +57,7 @@ class Segments:
         v = self.valid[:, None]
         return Segments(self.seg, np.where(v, flat[np.maximum(self.pivot_index, 0)], 0.0),
                         self.pivot_index, np.where(v, flat[np.maximum(self.far_index, 0)], 0.0),
-                        self.far_index, self.key, self.valid, self.loose)
+                        self.far_index, self.key, self.valid, self.loose, self.members())
 
 
 def column_extent(fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..kinematics.twist import exp_so3
 from .collision import Collider
-from .constraints import free_edge_stretch, reconstrain
+from .constraints import contacts_too_far, free_edge_stretch, reconstrain
 from .drape import DrapeState, kinematic_step
 from .frame import check_transform, horizontal, invert_transform, transform_points
 from .grid import SkirtGrid
@@ -174,6 +174,8 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
     slide = None
     if params.contact_slide > 0:
         slide = np.where(state.fixed & ~state.pinned, params.contact_slide, free)
+        if contacts_too_far(state.P, state.fixed, rest_vertical, rest_horizontal, params.max_stretch):
+            free = slide  # the free particles alone cannot meet the threshold: slide from the start
     P, sweeps = reconstrain(state.P, free, rest_vertical, rest_horizontal, params.max_stretch,
                             params.reconstrain_iterations, params.reconstrain_target,
                             collider=body, margin=params.margin,
