@@ -388,6 +388,10 @@ def run_batch(takes_dir: Path, out_dir: Path, settings: BatchSettings, force: bo
               timeout: float = 0.0) -> list[TakeResult]:
     """Every take of ``takes_dir`` into ``out_dir``; one take's failure does not stop the others."""
     takes = find_takes(takes_dir)
+    clash = [t for t in takes if (out_dir / t.name).resolve() == t]
+    if clash:
+        raise BatchError(f"--out {out_dir}: the output folder of take {clash[0].name} would be the take folder "
+                         f"itself; choose an output folder outside {clash[0].parent}")
     out_dir.mkdir(parents=True, exist_ok=True)
     print(f"batch: {len(takes)} takes in {takes_dir} -> {out_dir}", flush=True)
     results = []
@@ -397,7 +401,9 @@ def run_batch(takes_dir: Path, out_dir: Path, settings: BatchSettings, force: bo
         run, why = needs_run(out_dir / take.name, settings, force)
         if not run:
             print(f"batch: {label} {take.name}: skipped: {why}", flush=True)
-            results.append(TakeResult(take.name, "skipped", log=str(out_dir / take.name / LOG_FILE)))
+            first, last = (done_marker(out_dir / take.name) or {}).get("frames", [0, -1])
+            results.append(TakeResult(take.name, "skipped", frames=last - first + 1,
+                                      log=str(out_dir / take.name / LOG_FILE)))
             continue
         if why != "not done yet":
             print(f"batch: {label} {take.name}: re-running: {why}", flush=True)

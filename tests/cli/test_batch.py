@@ -254,7 +254,8 @@ class TestRunBatch:
         takes, out = tmp_path / "takes", tmp_path / "out"
         write_take(takes / "a")
         batch.run_batch(takes, out, BatchSettings())
-        assert [r.status for r in batch.run_batch(takes, out, BatchSettings())] == ["skipped"]
+        [skipped] = batch.run_batch(takes, out, BatchSettings())
+        assert (skipped.status, skipped.frames, skipped.log) == ("skipped", 2, str(out / "a" / "log.txt"))
         assert calls(takes) == ["a"]
         assert [r.status for r in batch.run_batch(takes, out, BatchSettings(), force=True)] == ["done"]
         assert [r.status for r in batch.run_batch(takes, out, BatchSettings(filter_hz=6.0))] == ["done"]
@@ -269,6 +270,14 @@ class TestRunBatch:
         (out / ".a.partial" / "tracked.blend").write_text("half")
         assert [r.status for r in batch.run_batch(takes, out, BatchSettings())] == ["done"]
         assert (out / "a" / "tracked.blend").read_text() == "blend" and not (out / ".a.partial").exists()
+
+    def test_output_folder_must_not_be_the_takes_folder(self, tmp_path, fake_worker):
+        takes = tmp_path / "takes"
+        write_take(takes / "a")
+        for folder in (takes, takes / "a"):  # a batch of takes, and a batch of one take
+            with pytest.raises(BatchError, match="the output folder of take a would be the take folder itself"):
+                batch.run_batch(folder, takes, BatchSettings())
+        assert (takes / "a" / "take.toml").is_file() and calls(takes) == []
 
     def test_bad_manifest_fails_naming_file_and_field(self, tmp_path, fake_worker):
         takes, out = tmp_path / "takes", tmp_path / "out"
