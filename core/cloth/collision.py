@@ -45,6 +45,8 @@ class Collider(Protocol):
     def push_out(self, points: np.ndarray, margin: float = 0.0, passes: int = 2,
                  upper_bound: float | None = None) -> np.ndarray: ...
 
+    # optional (used by reconstraining when present): see CollisionBody.push_out_with_distance
+
 
 def _interior_lattice(level: int) -> np.ndarray:
     """(K, 3) barycentric coordinates (i, j, k) / level, i + j + k = level, all >= 1."""
@@ -255,6 +257,24 @@ class CollisionBody:
             rows, idx, plane = rows[move], idx[move], plane[move]
             P[rows] += (margin - plane)[:, None] * self.normals[idx]
         return P
+
+    def push_out_with_distance(self, points: np.ndarray, margin: float, upper_bound: float
+                               ) -> tuple[np.ndarray, np.ndarray]:
+        """One push-out pass (see :meth:`push_out`) that also returns distances.
+
+        Returns the (N, 3) points and (N,) lower bounds of their signed distances afterwards:
+        ``margin`` for the points moved, the signed distance for the others, and
+        ``upper_bound - spacing / 2`` for points with no sample within ``upper_bound``.
+        """
+        P = np.array(points, dtype=np.float64).reshape(-1, 3)
+        sd, idx, plane, far = self._query(P, upper_bound)
+        move = sd < margin
+        if move.any():
+            P[move] += (margin - plane[move])[:, None] * self.normals[idx[move]]
+            sd[move] = margin
+        if far.any():
+            sd[far] = float(upper_bound) - 0.5 * self.spacing
+        return P, sd
 
     def nearest_vertex(self, points: np.ndarray) -> np.ndarray:
         """(N,) index of the body vertex nearest the closest sample of each (N, 3) point."""

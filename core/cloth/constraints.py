@@ -171,6 +171,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         max_move = _PUSH_BOUND - margin
     groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
     lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)
+    push_with_distance = getattr(collider, "push_out_with_distance", None)
     sweeps = 0
     history: list[float] = []  # summed excess stretch per sweep
     worsts: list[float] = []  # largest stretch ratio per sweep
@@ -209,8 +210,12 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             lower -= n
             check = (n > 0) & (lower < margin)
             if check.any():
-                X[check] = collider.push_out(X[check], margin, passes=1, upper_bound=margin + max_move + 1e-3)
-                lower[check] = margin  # pushed ones sit at the margin, the others are farther
+                bound = margin + max_move + 1e-3
+                if push_with_distance is not None:  # new lower bounds: the distances found
+                    X[check], lower[check] = push_with_distance(X[check], margin, bound)
+                else:
+                    X[check] = collider.push_out(X[check], margin, passes=1, upper_bound=bound)
+                    lower[check] = margin  # pushed ones sit at the margin, the others are farther
         history.append(excess)
         worsts.append(worst)
         if w_stall is not None and (_stalled(worsts, stall) or _stalled(history, stall)):

@@ -61,12 +61,26 @@ class DrapeState:
                           self.exact.copy(), self.iterations)
 
 
-def _rotate_about(rel: np.ndarray, axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """(n, 3) vectors ``rel`` rotated about unit axes (n, 3) by angles (n,) radians (Rodrigues)."""
-    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
-    kxr = np.cross(axis, rel)
-    kr = np.einsum("ij,ij->i", axis, rel)[:, None]
-    return rel * c + kxr * s + axis * (kr * (1.0 - c))
+def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """(S, 3, 3) rotations about unit axes (S, 3) by angles (S,) radians (Rodrigues)."""
+    c, s = np.cos(angle), np.sin(angle)
+    x, y, z = axis[:, 0] * s, axis[:, 1] * s, axis[:, 2] * s
+    Rm = ((1.0 - c)[:, None, None] * axis[:, :, None]) * axis[:, None, :]
+    Rm[:, 0, 0] += c
+    Rm[:, 1, 1] += c
+    Rm[:, 2, 2] += c
+    Rm[:, 0, 1] -= z
+    Rm[:, 1, 0] += z
+    Rm[:, 0, 2] += y
+    Rm[:, 2, 0] -= y
+    Rm[:, 1, 2] -= x
+    Rm[:, 2, 1] += x
+    return Rm
+
+
+def _rotate_about(rel: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """(n, 3) vectors ``rel`` rotated by (n, 3, 3) matrices."""
+    return np.einsum("nij,nj->ni", rotations, rel)
 
 
 def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.ndarray,
@@ -78,7 +92,7 @@ def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.nd
     """
     s = seg.seg[mask]
     pivot = seg.pivot[s]
-    return pivot + _rotate_about(P[mask] - pivot, axis[s], angle[s])
+    return pivot + _rotate_about(P[mask] - pivot, _rotations(axis, angle)[s])
 
 
 def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angle: np.ndarray,
@@ -99,7 +113,7 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     old = state.P[r, c]
     pivot = seg.pivot[s]
     rel = old - pivot
-    cand = pivot + _rotate_about(rel, axis[s], angle[s])
+    cand = pivot + _rotate_about(rel, _rotations(axis, angle)[s])
     sd_cur = state.sd[r, c]
     # a particle moving by d from signed distance >= sd stays at >= sd - d: query only the
     # particles that might come within the threshold, keep a lower bound for the others
@@ -131,7 +145,7 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
         part = a < 1.0
         if part.any():
             sp = s[part]
-            cand[part] = pivot[part] + _rotate_about(rel[part], axis[sp], angle[sp] * alpha[sp])
+            cand[part] = pivot[part] + _rotate_about(rel[part], _rotations(axis, angle * alpha)[sp])
             move = cand[part] - old[part]
             cur = sd_cur[part]
             sd_c[part] = np.where(near[part], cur + a[part] * (sd_c[part] - cur),

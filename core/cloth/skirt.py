@@ -33,6 +33,9 @@ from .segments import hanging_pivots
 from .wind import Wind, apply_wind
 
 _DIAG_BOUND = 0.1  # metres: cap of the min_signed_distance diagnostic query
+# metres: the start and lift queries are exact within this distance of the body surface and a
+# lower bound beyond it (a skirt particle is not expected deeper than this inside its wearer)
+_START_BOUND = 0.16
 
 
 @dataclass
@@ -93,7 +96,9 @@ def lift_columns(state: DrapeState, outward: np.ndarray, collider: Collider,
         cols = np.nonzero(need)[0]
         rel = state.P[1:, cols] - pivot[cols][None]
         state.P[1:, cols] = pivot[cols][None] + np.einsum("cij,rcj->rci", Rm[cols], rel)
-        state.sd[1:, cols] = collider.signed_distance(state.P[1:, cols].reshape(-1, 3)).reshape(R - 1, -1)
+        sd = collider.signed_distance(state.P[1:, cols].reshape(-1, 3), upper_bound=_START_BOUND)
+        state.sd[1:, cols] = sd.reshape(R - 1, -1)
+        state.exact[1:, cols] = (sd < _START_BOUND).reshape(R - 1, -1)
         need[cols] = (state.sd[1:, cols] < params.threshold).any(axis=0)
         if not need.any():
             break
@@ -131,8 +136,8 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
         P = transform_points(T, local)
     pinned = np.zeros((R, C), dtype=bool)
     pinned[0] = True
-    sd = body.signed_distance(P.reshape(-1, 3)).reshape(R, C)
-    state = DrapeState(P, pinned | ((sd >= 0) & (sd < params.threshold)), pinned, sd)
+    sd = body.signed_distance(P.reshape(-1, 3), upper_bound=_START_BOUND).reshape(R, C)
+    state = DrapeState(P, pinned | ((sd >= 0) & (sd < params.threshold)), pinned, sd, sd < _START_BOUND)
     outward = horizontal(P[0] - T[:3, 3], params.up)
     bad = np.linalg.norm(outward, axis=1) < 1e-9
     if bad.any():
@@ -182,5 +187,6 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
                             distance=state.sd, stall_weights=slide,
                             relaxation=params.reconstrain_relaxation)
     movable = ~state.pinned
-    P[movable] = body.push_out(P[movable], params.margin)
+    # bounded: reconstraining kept every particle out of the body or within its reach
+    P[movable] = body.push_out(P[movable], params.margin, upper_bound=params.query_bound)
     return P, sweeps
