@@ -14,6 +14,7 @@ _MODULES = (
     "operators.import_footage",
     "operators.track",
     "operators.results",
+    "operators.retarget",
     "operators.export_fbx",
     "addon.cli_command",
     "addon.panels",

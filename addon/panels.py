@@ -112,6 +112,16 @@ class DRAPECAP_PT_results(_DrapeCapPanel, bpy.types.Panel):
         box.operator("drapecap.export_bvh", icon="EXPORT").armature = arm.name
         op = box.operator("drapecap.export_angles_csv", icon="EXPORT")
         op.armature, op.bone_map = arm.name, settings.bone_map
+        box = layout.box()
+        box.label(text="Retarget onto another rig")
+        retarget = context.scene.drapecap_retarget
+        box.prop(retarget, "target")
+        box.prop(retarget, "bone_map")
+        row = box.row()
+        row.enabled = retarget.target is not None and retarget.target != arm
+        op = row.operator("drapecap.retarget", icon="ARMATURE_DATA")
+        op.source, op.source_bone_map, op.bone_map = arm.name, settings.bone_map, retarget.bone_map
+        op.target = retarget.target.name if retarget.target is not None else ""
 
 
 CLASSES = (DRAPECAP_UL_footage, DRAPECAP_PT_cameras, DRAPECAP_PT_footage, DRAPECAP_PT_track, DRAPECAP_PT_results)
