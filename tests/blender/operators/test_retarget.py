@@ -2,7 +2,7 @@
 
 Source: straight legs, roll 0 (knee about local X), keyed with 20 frames of hip flexion / abduction / rotation,
 knee flexion 0..90 and a walking, turning pelvis. Targets (tests/core/rig/test_retarget.py): Mixamo names in an
-A-pose (legs spread 7 deg), longer legs, other rolls; Rigify DEF- bones with twist bones under a root, the knee
+A-pose (legs spread 3 deg), longer legs, other rolls; Rigify DEF- bones with twist bones under a root, the knee
 bent 5.7 deg at rest (thigh tilted 2.9 deg forward), shorter legs, other rolls, Euler rotation modes.
 
 What is compared (read back from the keyed targets with read_chain_pose / chain_angles_deg):

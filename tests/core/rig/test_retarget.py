@@ -2,7 +2,7 @@
 
 The rigs here (also used by tests/blender/operators/test_retarget.py through :func:`rig_bones`):
 ``source`` Blender names, straight legs, roll 0 (knee about local X); ``mixamo`` an A-pose (legs spread
-7 deg), wider hips, longer legs, other rolls; ``rigify`` DEF- bones with twist bones, a root bone, the
+3 deg (*)), wider hips, longer legs, other rolls; ``rigify`` DEF- bones with twist bones, a root bone, the
 knee bent forward at rest, shorter legs, other rolls. All face -Y (Blender's front view), +Z up.
 
 (*) The spread is 3 deg because Blender (5.0) computes ``Bone.matrix_local`` of a bone pointing 4..15 deg
