@@ -24,6 +24,7 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
+from drapecap.core.kinematics.twist import exp_so3  # noqa: E402
 from drapecap.core.rig.pose_bones import bone_locals  # noqa: E402
 from drapecap.core.rig.retarget import plan_retarget  # noqa: E402
 from drapecap.core.rig.subject_chain import build_subject_chain  # noqa: E402
@@ -201,6 +202,50 @@ class TestRetarget:
         for key in before:
             assert after[key].shape == (N, 2), key
             np.testing.assert_allclose(after[key], before[key], atol=1e-5, err_msg=str(key))
+
+
+class TestOptions:
+    def test_without_rest_matching_the_rest_bend_adds_up(self, scene):
+        """match_rest off: the Rigify knee keeps its 5.7 deg rest bend on top of the source's (its delta is the source's)."""
+        src = keyed_source(scene)
+        tgt = build("rigify")
+        assert retarget(src, tgt, match_rest=False) == {"FINISHED"}
+        a_src, src_sub = read_angles(src, FRAMES)
+        a_tgt, sub = read_angles(tgt, FRAMES)
+        for s in SIDES:
+            extra = np.degrees(sub.knee_rest_bend[s] - src_sub.knee_rest_bend[s])
+            assert extra == pytest.approx(2 * np.degrees(np.arctan2(0.02, 0.4)), abs=1e-3)
+            np.testing.assert_allclose(a_tgt[f"knee_flexion_{s}"], a_src[f"knee_flexion_{s}"] + extra, atol=1e-3)
+
+    def test_fbx_style_object_transform(self, scene):
+        """A target inside an object scaled 0.01 and turned (Y-up bones, as FBX imports are): the same pose."""
+        src = keyed_source(scene)
+        plain = build("mixamo")
+        A = np.eye(4)
+        A[:3, :3] = 0.01 * exp_so3([np.pi / 2, 0.0, 0.0])
+        A[:3, 3] = [1.5, 0.2, 0.0]
+        Ai = np.linalg.inv(A)
+        local = lambda p: Ai[:3, :3] @ p + Ai[:3, 3]
+        data = bpy.data.armatures.new("fbx")
+        fbx = bpy.data.objects.new("fbx", data)
+        scene.collection.objects.link(fbx)
+        fbx.location, fbx.rotation_euler, fbx.scale = (1.5, 0.2, 0.0), (np.pi / 2, 0.0, 0.0), (0.01,) * 3
+        bpy.context.view_layer.objects.active = fbx
+        bpy.ops.object.mode_set(mode="EDIT")
+        for n, parent, head, tail, roll in rigs.rig_bones("mixamo"):
+            eb = data.edit_bones.new(n)
+            eb.head, eb.tail, eb.roll = tuple(local(head)), tuple(local(tail)), float(roll)
+            if parent is not None:
+                eb.parent = data.edit_bones[parent]
+        bpy.ops.object.mode_set(mode="OBJECT")
+        for t in (plain, fbx):
+            assert retarget(src, t) == {"FINISHED"}
+        a_plain, _ = read_angles(plain, FRAMES)
+        a_fbx, sub = read_angles(fbx, FRAMES)
+        for c in ("knee_flexion_L", "knee_flexion_R", "hip_flexion_L", "hip_abduction_R", "hip_internal_rotation_L"):
+            np.testing.assert_allclose(a_fbx[c], a_plain[c], atol=1e-3, err_msg=c)
+        d_src = world_directions(src, build_subject_chain(read_armature(src)), FRAMES)
+        assert angle_deg(world_directions(fbx, sub, FRAMES), d_src)[:, :, :2].max() < 1e-2
 
 
 class TestSampleSubject:
