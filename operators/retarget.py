@@ -113,7 +113,7 @@ class DRAPECAP_OT_retarget(GeneratorOperatorMixin, bpy.types.Operator):
         return self._poses(context.scene, frames), len(frames)
 
     def _poses(self, scene: bpy.types.Scene, frames: list[int]):
-        """Yield (frame, target bone -> matrix_basis) per frame (the scene is set to each frame to evaluate the source)."""
+        """Yield (frame, target bone -> matrix_basis) per frame (the scene is set to each frame to evaluate it)."""
         plan, src, tgt = self._plan, self._src, self._tgt
         roles = plan.source.roles
         root_parent = plan.target.armature.bone(plan.target.roles["pelvis"]).parent

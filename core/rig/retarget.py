@@ -194,7 +194,8 @@ def retarget_pose(plan: RetargetPlan, source_world: Mapping[str, ArrayLike],
     for role in ROLES:
         M = _source_matrix(plan, source_world, role)
         D = Q @ nearest_rotation(M) @ nearest_rotation(src.armature.rest_world(src.roles[role])).T @ Q.T
-        rot[tgt.roles[role]] = Ra.T @ D @ plan.rest_match[role] @ Ra @ tgt.armature.bone(tgt.roles[role]).rest_local[:3, :3]
+        rest = tgt.armature.bone(tgt.roles[role]).rest_local[:3, :3]
+        rot[tgt.roles[role]] = Ra.T @ D @ plan.rest_match[role] @ Ra @ rest
     pelvis = tgt.roles["pelvis"]
     d = _source_matrix(plan, source_world, "pelvis")[:3, 3] - src.armature.head(src.roles["pelvis"])
     pelvis_head = Ai[:3, :3] @ (tgt.armature.head(pelvis) + plan.leg_scale * (Q @ d)) + Ai[:3, 3]

@@ -92,13 +92,16 @@ def read_angles(obj: bpy.types.Object, frames) -> tuple[dict[str, np.ndarray], o
 
 
 def world_directions(obj: bpy.types.Object, sub, frames) -> np.ndarray:
-    """(F, 2 sides, 3 segments, 3) unit world directions hip->knee, knee->ankle, ankle->toe tip (the toe bone's tail, else the foot's)."""
+    """(F, 2 sides, 3 segments, 3) unit world directions hip->knee, knee->ankle, ankle->toe tip (toe or foot tail)."""
     out = []
     for f in frames:
         bpy.context.scene.frame_set(f)
         ev = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
         A = np.array(ev.matrix_world)
-        pos = lambda b, tail=False: (A @ np.append(np.array(ev.pose.bones[b].tail if tail else ev.pose.bones[b].head), 1))[:3]
+        def pos(b: str, tail: bool = False) -> np.ndarray:
+            pb = ev.pose.bones[b]
+            return (A @ np.append(np.array(pb.tail if tail else pb.head), 1.0))[:3]
+
         per = []
         for s in SIDES:
             hip, knee, ankle = (pos(sub.roles[f"{r}.{s}"]) for r in ("thigh", "shin", "foot"))
@@ -206,7 +209,7 @@ class TestRetarget:
 
 class TestOptions:
     def test_without_rest_matching_the_rest_bend_adds_up(self, scene):
-        """match_rest off: the Rigify knee keeps its 5.7 deg rest bend on top of the source's (its delta is the source's)."""
+        """match_rest off: the Rigify knee keeps its 5.7 deg rest bend on top of the source's knee angle."""
         src = keyed_source(scene)
         tgt = build("rigify")
         assert retarget(src, tgt, match_rest=False) == {"FINISHED"}
@@ -250,7 +253,7 @@ class TestOptions:
 
 class TestSampleSubject:
     def test_generators_armature_onto_both_targets(self, scene, capsys):
-        """DrapeCap's own subject (what the tracker keys), keyed with the generator's dance: knee and directions kept."""
+        """DrapeCap's own subject (what the tracker keys) keyed with the generator's dance: knee, directions kept."""
         from drapecap.sample_scenes.animate import keyframe_motion
         from drapecap.sample_scenes.anthropometry import Anthropometry
         from drapecap.sample_scenes.motions import dance

@@ -53,8 +53,10 @@ def rig_bones(kind: str) -> list[tuple[str, str | None, np.ndarray, np.ndarray, 
                                                                       pelvis + [0, 0, 0.4], 0.0)]
         for s in _SIDES:
             p = _leg(s, 0.1, 0.92, 0.42, 0.42)
-            out += [(f"thigh.{s}", "pelvis", p["hip"], p["knee"], 0.0), (f"shin.{s}", f"thigh.{s}", p["knee"], p["ankle"], 0.0),
-                    (f"foot.{s}", f"shin.{s}", p["ankle"], p["toe"], 0.0), (f"toe.{s}", f"foot.{s}", p["toe"], p["toe_end"], 0.0)]
+            out += [(f"thigh.{s}", "pelvis", p["hip"], p["knee"], 0.0),
+                    (f"shin.{s}", f"thigh.{s}", p["knee"], p["ankle"], 0.0),
+                    (f"foot.{s}", f"shin.{s}", p["ankle"], p["toe"], 0.0),
+                    (f"toe.{s}", f"foot.{s}", p["toe"], p["toe_end"], 0.0)]
     elif kind == "mixamo":
         pelvis = np.array([0.0, 0.0, 1.06])
         out += [("mixamorig:Hips", None, pelvis, pelvis + [0, 0, 0.12], 0.3),
@@ -64,7 +66,8 @@ def rig_bones(kind: str) -> list[tuple[str, str | None, np.ndarray, np.ndarray, 
             n = f"mixamorig:{_NAMES[s]}"
             out += [(f"{n}UpLeg", "mixamorig:Hips", p["hip"], p["knee"], _SIDES[s] * 0.6),
                     (f"{n}Leg", f"{n}UpLeg", p["knee"], p["ankle"], -_SIDES[s] * 0.4),
-                    (f"{n}Foot", f"{n}Leg", p["ankle"], p["toe"], 1.1), (f"{n}ToeBase", f"{n}Foot", p["toe"], p["toe_end"], 0.0)]
+                    (f"{n}Foot", f"{n}Leg", p["ankle"], p["toe"], 1.1),
+                    (f"{n}ToeBase", f"{n}Foot", p["toe"], p["toe_end"], 0.0)]
     elif kind == "rigify":
         pelvis = np.array([0.0, 0.0, 0.95])
         out += [("root", None, np.zeros(3), np.array([0.0, 0.3, 0.0]), 0.0),
@@ -91,7 +94,7 @@ def make_rig(kind: str, matrix_world: np.ndarray | None = None) -> ArmatureData:
 
 
 def source_motion(sub, n: int = 20) -> np.ndarray:
-    """(n, P) chain poses: hip flexion -10..70, abduction, rotation, knee flexion 0..90, the pelvis walking and turning."""
+    """(n, P) chain poses: hip flexion -10..70, abduction, rotation, knee flexion 0..90, the pelvis walking, turning."""
     t = np.linspace(0.0, 1.0, n)
     head = sub.armature.head(sub.roles["pelvis"])
     poses = []
@@ -293,8 +296,8 @@ class TestRetargetPose:
         src, tgt = p.source, p.target
         xs = source_motion(src)
         a_src = chain_angles_deg(src, xs)
-        a_tgt = chain_angles_deg(tgt, np.array([pose_from_bone_matrices(tgt, retarget_pose(p, source_world(src, x)).posed)
-                                                for x in xs]))
+        posed = [retarget_pose(p, source_world(src, x)).posed for x in xs]
+        a_tgt = chain_angles_deg(tgt, np.array([pose_from_bone_matrices(tgt, P) for P in posed]))
         offset = chain_angles_deg(tgt, retargeted_rest_pose(p))
         rest = chain_angles_deg(src, src.chain.rest_pose())
         for s in _SIDES:
