@@ -276,6 +276,35 @@ class TestSampleSubject:
             assert knee < 1.0 and dirs < 1.0
 
 
+class TestRealMocap:
+    @pytest.mark.parametrize("take, scale", [("cmu_131_01", 0.056444), ("xia_neutral_01_000", 0.01)])
+    def test_bvh_onto_both_targets(self, scene, shared_data, capsys, take, scale):
+        """Real motion capture imported with Blender's BVH importer (CMU: legs spread ~20 deg at rest, 3-DoF knees)."""
+        import addon_utils
+
+        addon_utils.enable("io_anim_bvh", default_set=False)
+        bpy.ops.import_anim.bvh(filepath=str(shared_data / "mocap" / f"{take}.bvh"), global_scale=scale,
+                                use_fps_scale=False, axis_forward="-Z", axis_up="Y")
+        src = next(o for o in scene.objects if o.type == "ARMATURE")
+        frames = list(range(1, 121, 2))
+        a_src, src_sub = read_angles(src, frames)
+        d_src = world_directions(src, src_sub, frames)
+        for kind, obj in targets().items():
+            assert retarget(src, obj, frame_start=1, frame_end=120) == {"FINISHED"}
+            a_tgt, sub = read_angles(obj, frames)
+            Q = plan_retarget(read_armature(src), src_sub.roles, read_armature(obj), sub.roles).heading
+            knee = max(np.abs(a_tgt[f"knee_flexion_{s}"] - a_src[f"knee_flexion_{s}"]).max() for s in SIDES)
+            d_tgt = world_directions(obj, sub, frames)[:, :, :2]
+            raw = angle_deg(d_tgt, d_src[:, :, :2]).max()
+            turned = angle_deg(d_tgt, d_src[:, :, :2] @ Q.T).max()  # the source's facing turned to the target's
+            with capsys.disabled():
+                span = f"{a_src['knee_flexion_L'].min():.0f}..{a_src['knee_flexion_L'].max():.0f}"
+                print(f"\n{take} -> {kind}: knee flexion {span} deg, worst error {knee:.2e} deg; "
+                      f"thigh/shin directions {raw:.3f} deg in world, {turned:.2e} deg"
+                      f" with the heading alignment ({np.degrees(np.arccos(np.clip(Q[0, 0], -1, 1))):.2f} deg)")
+            assert knee < 1.0 and raw < 1.0 and turned < 0.01
+
+
 class TestFrames:
     def test_range_keys_every_frame(self, scene):
         src = keyed_source(scene)
