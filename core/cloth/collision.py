@@ -216,14 +216,18 @@ class CollisionBody:
         """(N, 3) points -> signed distance (N,), nearest sample index (N,), tangent-plane
         distance (N,), and a mask (N,) of points beyond ``upper_bound`` (index 0, distance +bound)."""
         P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        ub = np.inf if upper_bound is None else float(upper_bound)
-        dist, idx = self.tree.query(P, k=1, distance_upper_bound=ub)
-        far = ~np.isfinite(dist)
-        idx = np.where(far, 0, idx)
+        if upper_bound is None:
+            dist, idx = self.tree.query(P, k=1)
+            far = np.zeros(P.shape[0], dtype=bool)
+        else:
+            dist, idx = self.tree.query(P, k=1, distance_upper_bound=float(upper_bound))
+            far = np.isinf(dist)
+            if far.any():
+                idx = np.where(far, 0, idx)
         plane = np.einsum("ij,ij->i", P - self.samples[idx], self.normals[idx])
         sd = np.sign(plane) * np.maximum(np.abs(plane), dist - 0.5 * self.spacing)
         if far.any():
-            sd[far] = ub
+            sd[far] = float(upper_bound)
         return sd, idx, plane, far
 
     def signed_distance(self, points: np.ndarray, upper_bound: float | None = None) -> np.ndarray:

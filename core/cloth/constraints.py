@@ -208,7 +208,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 X[far] = X0[far] + D[far] * (reach[far] / n[far])[:, None]
                 n[far] = reach[far]
             lower -= n
-            check = (n > 0) & (lower < margin)
+            check = lower < margin
             if check.any():
                 bound = margin + max_move + 1e-3
                 if push_with_distance is not None:  # new lower bounds: the distances found

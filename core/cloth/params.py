@@ -22,7 +22,7 @@ class DrapeParams:
         reconstrain_target: ratio to rest a stretched edge is pulled back to; None = halfway
             between 1 and ``max_stretch`` (converges better); 1.0 = the paper's "minimal distance".
         reconstrain_relaxation: over-relaxation of the constraint projections (1 = plain
-            Gauss-Seidel; 1.4 converges in about half the sweeps on the benchmark poses).
+            Gauss-Seidel; 1.5: about half the sweeps on the benchmark poses).
         margin: after draping, particles (except the pinned waistband) are pushed to signed
             distance >= margin.
         lift_step_deg, lift_max_deg: a skirt column whose initial shape cuts into the posed body
@@ -42,7 +42,7 @@ class DrapeParams:
     max_stretch: float = 1.1
     reconstrain_iterations: int = 30
     reconstrain_target: float | None = None
-    reconstrain_relaxation: float = 1.4
+    reconstrain_relaxation: float = 1.5
     margin: float = 0.002
     lift_step_deg: float = 5.0
     lift_max_deg: float = 120.0

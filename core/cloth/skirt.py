@@ -44,7 +44,8 @@ class DrapeResult:
 
     Attributes:
         positions: (R, C, 3) world positions, metres.
-        fixed: (R, C) fixed points (waistband and particles touching the body).
+        fixed: (R, C) fixed points (waistband and particles touching the body; a contact that slid
+            farther than ``params.threshold`` from the skin while reconstraining is free again).
         pivot: (R, C) flat index (``i * C + j``) of the fixed particle each particle hangs from.
         faces: (2 (R-1) C, 3) triangles of the grid as a tube (indices into ``positions.reshape(-1, 3)``).
         draped_local: (R, C, 3) pelvis-frame positions after the kinematic iterations, before wind,
@@ -56,7 +57,8 @@ class DrapeResult:
         min_signed_distance: smallest signed distance of the unpinned particles at the end, metres
             (capped at 0.1 m).
         wind_stopped: segments stopped by the body during the wind swing.
-        times: seconds per stage ('drape', 'wind', 'reconstrain', 'total').
+        times: seconds per stage ('drape': placing, lifting and the kinematic iterations; 'wind';
+            'reconstrain': reconstraining and the final push-out; 'total': the whole call).
     """
 
     positions: np.ndarray
@@ -155,25 +157,28 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
     t2 = time.perf_counter()
     rv, rh = skirt.rest_vertical, skirt.rest_horizontal
     before = free_edge_stretch(state.P, state.fixed, rv, rh)
-    P, sweeps = settle(state, body, rv, rh, params)
+    P, sweeps, sd = settle(state, body, rv, rh, params)
     t3 = time.perf_counter()
-    move = ~state.pinned
-    min_sd = float(body.signed_distance(P[move], upper_bound=_DIAG_BOUND).min())
-    after = free_edge_stretch(P, state.fixed, rv, rh)
-    return DrapeResult(P, state.fixed.copy(), hanging_pivots(state.fixed, P), skirt.faces(),
-                       draped_local, state.iterations, lifted, before, after, sweeps, min_sd, stopped,
-                       {"drape": t1 - t0, "wind": t2 - t1, "reconstrain": t3 - t2, "total": t3 - t0})
+    # contacts that slid off the skin while reconstraining are free particles again
+    fixed = state.fixed & (state.pinned | (sd < params.threshold))
+    min_sd = float(sd[~state.pinned].min())
+    after = free_edge_stretch(P, fixed, rv, rh)
+    result = DrapeResult(P, fixed, hanging_pivots(fixed, P), skirt.faces(),
+                         draped_local, state.iterations, lifted, before, after, sweeps, min_sd, stopped)
+    result.times = {"drape": t1 - t0, "wind": t2 - t1, "reconstrain": t3 - t2, "total": time.perf_counter() - t0}
+    return result
 
 
 def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
-           params: DrapeParams) -> tuple[np.ndarray, int]:
+           params: DrapeParams) -> tuple[np.ndarray, int, np.ndarray]:
     """Reconstrain the free particles (Fig. 8), keeping them out of the body, then push every
     unpinned particle (fixed ones too) to ``margin`` outside it.
 
     When the free particles alone cannot meet the threshold (contacts farther apart than the cloth
     between them allows), the contacts get ``params.contact_slide`` as inverse mass and slide.
 
-    Returns positions (R, C, 3) and the number of constraint sweeps.
+    Returns positions (R, C, 3), the number of constraint sweeps and the (R, C) signed distances
+    of the unpinned particles afterwards (lower bounds beyond ~0.1 m; 0 for the pinned ones).
     """
     free = (~state.fixed).astype(np.float64)
     slide = None
@@ -188,5 +193,11 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
                             relaxation=params.reconstrain_relaxation)
     movable = ~state.pinned
     # bounded: reconstraining kept every particle out of the body or within its reach
-    P[movable] = body.push_out(P[movable], params.margin, upper_bound=params.query_bound)
-    return P, sweeps
+    sd = np.zeros(movable.shape)  # the pinned waistband: on the pelvis
+    push = getattr(body, "push_out_with_distance", None)
+    if push is not None:
+        P[movable], sd[movable] = push(P[movable], params.margin, _DIAG_BOUND)
+    else:
+        P[movable] = body.push_out(P[movable], params.margin, upper_bound=params.query_bound)
+        sd[movable] = body.signed_distance(P[movable], upper_bound=_DIAG_BOUND)
+    return P, sweeps, sd
