@@ -180,7 +180,7 @@ def current_segments(state: DrapeState) -> Segments:
     """Segments of the state, re-using the layout of the previous call while the fixed mask is
     unchanged (pivots are fixed particles and do not move; far ends are re-read)."""
     cached = state.layout
-    if cached is not None and not cached[1].loose and np.array_equal(cached[0], state.fixed):
+    if cached is not None and not cached[1].loose and (cached[0] == state.fixed).all():
         return cached[1].refreshed(state.P)
     seg = find_segments(state.fixed, state.P)
     state.layout = (state.fixed.copy(), seg)

@@ -79,20 +79,13 @@ def find_segments(fixed: np.ndarray, P: np.ndarray) -> Segments:
     has, first, last = column_extent(fixed)
     tail = (rows > last) & has
     head = (rows < first) & has
-    seg = np.full((R, C), -1, dtype=np.int64)
-    seg[tail] = np.broadcast_to(cols, (R, C))[tail]
-    seg[head] = C + np.broadcast_to(cols, (R, C))[head]
-    key = np.full((R, C), np.inf)
-    key[tail] = (rows - last[None, :]).astype(float)[tail]
-    key[head] = (first[None, :] - rows).astype(float)[head]
-    pivot_index = np.full(2 * C, -1, dtype=np.int64)
-    far_index = np.full(2 * C, -1, dtype=np.int64)
+    seg = np.where(tail, cols, np.where(head, C + cols, -1)).astype(np.int64)
+    key = np.where(tail, rows - last, np.where(head, first - rows, np.inf)).astype(float)
     t_ok = has & (last < R - 1)
     h_ok = has & (first > 0)
-    pivot_index[:C][t_ok] = last[t_ok] * C + cols[t_ok]
-    far_index[:C][t_ok] = (R - 1) * C + cols[t_ok]
-    pivot_index[C:][h_ok] = first[h_ok] * C + cols[h_ok]
-    far_index[C:][h_ok] = cols[h_ok]
+    pivot_index = np.concatenate([np.where(t_ok, last * C + cols, -1), np.where(h_ok, first * C + cols, -1)])
+    far_index = np.concatenate([np.where(t_ok, (R - 1) * C + cols, -1), np.where(h_ok, cols, -1)])
+    pivot_index, far_index = pivot_index.astype(np.int64), far_index.astype(np.int64)
     flat = P.reshape(-1, 3)
     loose = np.nonzero(~has)[0]
     if loose.size:
