@@ -72,6 +72,7 @@ class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
         settings = context.scene.drapecap
         layout.prop(settings, "armature")
         layout.prop(settings, "body")
+        layout.prop(settings, "skirt")
         layout.prop(settings, "bone_map")
         layout.prop(settings, "use_armature_pose")
         row = layout.row(align=True)
@@ -83,6 +84,7 @@ class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
         if settings.armature is not None and settings.body is not None:
             op.armature = settings.armature.name
             op.body = settings.body.name
+            op.skirt = settings.skirt.name if settings.skirt is not None else ""
             op.bone_map = settings.bone_map
             op.use_armature_pose = settings.use_armature_pose
         arm = settings.armature

@@ -29,6 +29,9 @@ class DRAPECAP_PG_scene(bpy.types.PropertyGroup):
                                         description="The subject's armature, tracked and keyed")
     body: bpy.props.PointerProperty(name="Body", type=bpy.types.Object, poll=_is_mesh,
                                     description="The subject's body mesh, skinned to the armature")
+    skirt: bpy.props.PointerProperty(name="Skirt", type=bpy.types.Object, poll=_is_mesh,
+                                     description="Tube-shaped skirt mesh draped on the legs in the fit (paper §4); "
+                                                 "empty: track without the cloth model")
     bone_map: bpy.props.StringProperty(name="Bone Map", subtype="FILE_PATH",
                                        description="JSON {role: bone} for rigs whose bone names are not recognised")
     filter_cutoff_hz: bpy.props.FloatProperty(name="Cut-off (Hz)", default=6.0, min=0.01, soft_max=20.0,

@@ -35,7 +35,7 @@ def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool
     return out
 
 
-def bench_take(take: Path, frames: str, segmentation: bool) -> dict:
+def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True) -> dict:
     """Track one take with the core tracker (stage timings kept) and score it against its truth."""
     import bpy
 
@@ -47,7 +47,8 @@ def bench_take(take: Path, frames: str, segmentation: bool) -> dict:
 
     spec = resolve_inputs(argparse.Namespace(take=str(take)))
     a, b = prepare_scene(spec, frames)
-    session = build_session(bpy.context.scene, spec["armature"], spec["body"], a, b)
+    session = build_session(bpy.context.scene, spec["armature"], spec["body"], a, b,
+                            skirt_name=spec.get("skirt", "") if cloth else "")
     results = []
     t0 = time.perf_counter()
     for r in track(session.model, session.cameras, session.read_images, session.frames,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 _registered = False
@@ -66,9 +67,33 @@ def save_blend(path: str | Path) -> Path:
     path = Path(path).resolve()
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.stem + ".partial.blend")
-    bpy.ops.wm.save_as_mainfile(filepath=str(tmp), check_existing=False, compress=False, copy=True)
+    with _caches_relative_to(path.parent):
+        bpy.ops.wm.save_as_mainfile(filepath=str(tmp), check_existing=False, compress=False, copy=True)
     tmp.replace(path)
     return path
+
+
+@contextmanager
+def _caches_relative_to(folder: Path):
+    """Mesh Cache files inside ``folder`` are stored relative to the saved .blend (the folder can move);
+    the session keeps the absolute paths. Saving a copy remaps relative paths from the open file's folder
+    to the copy's, so they are made relative to the open file (when there is one)."""
+    import bpy
+
+    changed = []
+    for obj in bpy.data.objects:
+        for mod in getattr(obj, "modifiers", []):
+            if mod.type == "MESH_CACHE" and mod.filepath and not mod.filepath.startswith("//"):
+                p = Path(mod.filepath).resolve()
+                if p.is_relative_to(folder.resolve()):
+                    changed.append((mod, mod.filepath))
+                    mod.filepath = (bpy.path.relpath(str(p)) if bpy.data.filepath
+                                    else "//" + p.relative_to(folder.resolve()).as_posix())
+    try:
+        yield
+    finally:
+        for mod, old in changed:
+            mod.filepath = old
 
 
 def log(message: str) -> None:

@@ -20,7 +20,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--subject", help="the subject .blend (armature + skinned body)")
     parser.add_argument("--armature", help="armature object name in the subject file")
     parser.add_argument("--body", help="body mesh object name in the subject file")
-    parser.add_argument("--skirt", default="", help="skirt mesh object name (cloth model; later)")
+    parser.add_argument("--skirt", default="", help="skirt mesh object name in the subject file: draped in the fit (paper §4)")
     parser.add_argument("--background", default="", help="folder with one <camera>.png plate per camera")
     parser.add_argument("--bone-map", default="", help="JSON {role: bone} for unrecognised bone names")
     parser.add_argument("--no-segmentation", action="store_true", help="use background-plate differences only")
@@ -35,7 +35,7 @@ def _inputs(args: argparse.Namespace) -> dict:
         m = read_manifest(root)
         return {
             "calibration": root / m.calibration, "subject": root / m.subject, "armature": m.armature,
-            "body": m.body, "frames": (m.frame_start, m.frame_end), "fps": m.fps, "truth_angles":
+            "body": m.body, "skirt": m.skirt, "frames": (m.frame_start, m.frame_end), "fps": m.fps, "truth_angles":
                 root / m.truth.angles if m.truth.angles else None,
             "mapping": {cam: str((root / c.footage.format(frame=m.frame_start)).parent) for cam, c in m.cameras.items()},
             # footage files carry the take's frame numbers: the first file is scene frame ``frame_start``
@@ -47,7 +47,7 @@ def _inputs(args: argparse.Namespace) -> dict:
         raise SystemExit(f"drapecap track: give a take folder, or --{' --'.join(missing)}")
     bg = Path(args.background) if args.background else None
     return {"calibration": Path(args.calibration), "subject": Path(args.subject), "armature": args.armature,
-            "body": args.body, "frames": None, "directory": str(Path(args.footage).resolve()),
+            "body": args.body, "skirt": args.skirt, "frames": None, "directory": str(Path(args.footage).resolve()),
             "background_dir": bg}
 
 
@@ -95,12 +95,22 @@ def run(args: argparse.Namespace) -> int:
     scene = bpy.context.scene
     start = time.perf_counter()
     log(f"drapecap track: frames {a}-{b}, {len([o for o in scene.objects if o.type == 'CAMERA'])} cameras")
+    skirt = "" if args.no_cloth else spec.get("skirt", "")
+    out = Path(args.out).resolve()
     run_operator(bpy.ops.drapecap.track, armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=b,
-                 bone_map=args.bone_map, use_segmentation=not args.no_segmentation)
+                 bone_map=args.bone_map, use_segmentation=not args.no_segmentation, skirt=skirt,
+                 cache_path=str(skirt_cache_path(out, skirt)) if skirt else "")
     elapsed = time.perf_counter() - start
     path = save_blend(args.out)
     log(f"drapecap track: wrote {path} ({b - a + 1} frames in {elapsed:.1f} s, {elapsed / (b - a + 1):.2f} s/frame)")
     return 0
+
+
+def skirt_cache_path(out_blend: Path, skirt: str) -> Path:
+    """The .pc2 beside OUT.blend that the skirt's Mesh Cache modifier reads: ``<out>.<skirt>.pc2``."""
+    import bpy
+
+    return out_blend.with_name(f"{out_blend.stem}.{bpy.path.clean_name(skirt)}.pc2")
 
 
 def _set_backgrounds(spec: dict) -> None:

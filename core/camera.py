@@ -92,6 +92,21 @@ class Camera:
     def with_pose(self, R: np.ndarray, t: np.ndarray) -> "Camera":
         return replace(self, R=np.array(R, float), t=np.array(t, float), extra=dict(self.extra))
 
+    def resized(self, size: tuple[int, int]) -> "Camera":
+        """The same camera imaging at another resolution (e.g. a downscaled copy of its images).
+
+        Image edges stay where they are, so with scale ``s = new / old`` a pixel centre ``u`` maps to
+        ``s (u + 0.5) - 0.5`` (OpenCV centres on integers): ``K' = S K`` plus a shift of ``(s - 1) / 2``.
+        """
+        w, h = int(size[0]), int(size[1])
+        sx, sy = w / self.size[0], h / self.size[1]
+        K = self.K.copy()
+        K[0] *= sx
+        K[1] *= sy
+        K[0, 2] += 0.5 * (sx - 1.0)
+        K[1, 2] += 0.5 * (sy - 1.0)
+        return replace(self, K=K, size=(w, h), extra=dict(self.extra))
+
     def world_to_camera(self, X: np.ndarray) -> np.ndarray:
         """(N, 3) world points -> (N, 3) camera coordinates."""
         X = np.asarray(X, dtype=np.float64).reshape(-1, 3)

@@ -146,6 +146,31 @@ def read_skinned_mesh(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Object
     return SkinnedMesh(mesh_obj.name, V, tri.reshape(-1, 3), names, W)
 
 
+def read_rest_shape(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Object) -> tuple[np.ndarray, np.ndarray]:
+    """(K, 3) world vertices (metres) and (L, 3) triangles of a mesh's own shape (its modifiers, e.g. cloth
+    or armature, not applied) with the armature in its rest position, e.g. the user's skirt."""
+    _check_armature(armature_obj)
+    if mesh_obj is None or mesh_obj.type != "MESH":
+        raise RigError(f"'{getattr(mesh_obj, 'name', None)}' is not a mesh object")
+    me = mesh_obj.data
+    if len(me.vertices) < 3 or len(me.polygons) == 0:
+        raise RigError(f"mesh '{mesh_obj.name}' has no faces")
+    data = armature_obj.data
+    saved = data.pose_position
+    try:
+        data.pose_position = "REST"
+        M = _np(_evaluated(mesh_obj).matrix_world)  # parented to a bone: the rest placement
+    finally:
+        data.pose_position = saved
+        bpy.context.evaluated_depsgraph_get()
+    co = np.empty(len(me.vertices) * 3, dtype=np.float64)
+    me.vertices.foreach_get("co", co)
+    me.calc_loop_triangles()
+    tri = np.empty(len(me.loop_triangles) * 3, dtype=np.int64)
+    me.loop_triangles.foreach_get("vertices", tri)
+    return co.reshape(-1, 3) @ M[:3, :3].T + M[:3, 3], tri.reshape(-1, 3)
+
+
 def load_subject(armature_obj: bpy.types.Object, body_obj: bpy.types.Object | None = None,
                  bone_map: Mapping[str, str] | None = None) -> tuple[SubjectChain, Skin | None]:
     """The subject chain of an armature object (roles detected, ``bone_map`` overriding) and its body skin.

@@ -18,9 +18,10 @@ from ..core.rig.pose_bones import written_bones
 from ..core.rig.skin import subject_skin
 from ..core.rig.subject_chain import SubjectChain, build_subject_chain
 from ..core.tracker.model import BodyModel
+from ..core.tracker.skirt_model import SkirtModel, skirt_model_from_mesh
 from .generator_runner import UserError
 from .import_footage import PROP_FOOTAGE, PROP_OFFSET, scene_cameras
-from .rig_data import check_writable, read_armature, read_skinned_mesh
+from .rig_data import check_writable, read_armature, read_rest_shape, read_skinned_mesh
 from .scene_cameras import camera_from_object
 
 PROP_BACKGROUND = "drapecap_background"
@@ -63,9 +64,24 @@ def read_plate(path: str, cam: Camera) -> np.ndarray:
     return fit_to_calibration(cv2.cvtColor(img, cv2.COLOR_BGR2RGB), cam.size)
 
 
+def _skirt_model(name: str, arm: bpy.types.Object, subject: SubjectChain, skin, mesh) -> SkirtModel:
+    obj = bpy.data.objects.get(name)
+    if obj is None or obj.type != "MESH":
+        raise UserError(f"skirt '{name}' is not a mesh object in this file")
+    V, F = read_rest_shape(obj, arm)
+    try:
+        return skirt_model_from_mesh(skin, np.asarray(mesh.triangles), V, F, subject.frame.up, subject.frame.forward,
+                                     subject.armature.head(subject.roles["pelvis"]), name=obj.name)
+    except ValueError as exc:
+        raise UserError(f"skirt '{name}': {exc}") from None
+
+
 def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, frame_start: int, frame_end: int,
-                  bone_map_path: str = "") -> TrackSession:
-    """Validate the scene for tracking and convert it; raises UserError naming what is wrong."""
+                  bone_map_path: str = "", skirt_name: str = "") -> TrackSession:
+    """Validate the scene for tracking and convert it; raises UserError naming what is wrong.
+
+    ``skirt_name``: the skirt mesh to drape in the fit (paper §4); empty to track without the cloth model.
+    """
     arm = bpy.data.objects.get(armature_name)
     if arm is None or arm.type != "ARMATURE":
         raise UserError(f"'{armature_name}' is not an armature object in this file")
@@ -86,6 +102,7 @@ def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, fr
         mesh = read_skinned_mesh(body, arm)
         skin = subject_skin(subject, mesh)
         check_writable(arm, written_bones(subject))
+        skirt = _skirt_model(skirt_name, arm, subject, skin, mesh) if skirt_name else None
     except (RigError, ValueError) as exc:
         raise UserError(str(exc)) from None
     cameras = [camera_from_object(o) for o in cams]
@@ -108,6 +125,6 @@ def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, fr
         raise
     plates = [read_plate(bpy.path.abspath(o[PROP_BACKGROUND]), c) if o.get(PROP_BACKGROUND) else None
               for o, c in zip(cams, cameras)]
-    model = BodyModel(skin=skin, faces=np.asarray(mesh.triangles), bone_of_joint=dict(subject.roles))
+    model = BodyModel(skin=skin, faces=np.asarray(mesh.triangles), bone_of_joint=dict(subject.roles), skirt=skirt)
     return TrackSession(subject=subject, model=model, cameras=cameras, sources=sources, plates=plates,
                         frames=list(range(frame_start, frame_end + 1)))

@@ -8,7 +8,7 @@ positive scale, translation): joint angles are meaningless under non-uniform sca
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterator, Sequence
 
 import numpy as np
@@ -42,6 +42,21 @@ class Bone:
     default_inherit: bool = True
 
 
+def _orthonormalised(b: Bone, armature: str) -> Bone:
+    """``b`` with its rest rotation projected onto the nearest rotation: Blender stores ``matrix_local``
+    in single precision and up to ~6e-5 off orthonormal (e.g. a spread thigh under an upright parent);
+    anything further off than 1e-3 is not a rest matrix and is refused."""
+    M = np.asarray(b.rest_local, dtype=np.float64)
+    if M.shape != (4, 4) or not np.all(np.isfinite(M)) or not np.allclose(
+            M[:3, :3].T @ M[:3, :3], np.eye(3), atol=1e-3) or np.linalg.det(M[:3, :3]) <= 0:
+        raise RigError(f"armature '{armature}': bone '{b.name}': rest_local must be a rigid 4x4 matrix")
+    U, _, Vt = np.linalg.svd(M[:3, :3])
+    out = M.copy()
+    out[:3, :3] = U @ Vt
+    out[3] = (0.0, 0.0, 0.0, 1.0)
+    return replace(b, rest_local=out)
+
+
 class ArmatureData:
     """An armature's rest data: ``bones`` by name (parents before children) and ``matrix_world``."""
 
@@ -53,6 +68,7 @@ class ArmatureData:
         self.matrix_world = A
         self.scale = _uniform_scale(A, name)
         by_name: dict[str, Bone] = {}
+        bones = [_orthonormalised(b, name) for b in bones]
         for b in bones:
             if b.name in by_name:
                 raise RigError(f"armature '{name}': bone '{b.name}' appears twice")
@@ -64,9 +80,6 @@ class ArmatureData:
                 v = np.asarray(getattr(b, what), dtype=np.float64)
                 if v.shape != (3,) or not np.all(np.isfinite(v)):
                     raise RigError(f"armature '{name}': bone '{b.name}': {what} must be 3 finite numbers")
-            M = np.asarray(b.rest_local, dtype=np.float64)
-            if M.shape != (4, 4) or not np.allclose(M[:3, :3].T @ M[:3, :3], np.eye(3), atol=1e-5):
-                raise RigError(f"armature '{name}': bone '{b.name}': rest_local must be a rigid 4x4 matrix")
         self.bones: dict[str, Bone] = by_name
         self.children: dict[str, list[str]] = {n: [] for n in by_name}
         for b in bones:

@@ -46,16 +46,24 @@ class SilhouetteRenderer:
         near: metres; triangles with a vertex at depth <= near are dropped (0.01).
         cull_backfaces: fill front-facing triangles only (about twice as fast; valid for closed meshes
             only, an open skirt shows its inside).
+        double_sided: optional (M,) bool faces filled whichever way they face even when culling (an open
+            skirt in the same mesh as a closed body).
         name: mesh name used in error messages.
     """
 
     def __init__(self, faces: np.ndarray, n_vertices: int, rim_tolerance: float = 1.0, near: float = 0.01,
-                 cull_backfaces: bool = False, name: str = "mesh") -> None:
+                 cull_backfaces: bool = False, name: str = "mesh", double_sided: np.ndarray | None = None) -> None:
         self.name = name
         self.topology: EdgeTopology = build_edge_topology(faces, n_vertices, name)
         self.rim_tolerance = float(rim_tolerance)
         self.near = float(near)
         self.cull_backfaces = bool(cull_backfaces)
+        self.double_sided = None
+        if double_sided is not None:
+            ds = np.asarray(double_sided, bool).reshape(-1)
+            if ds.shape != (len(self.topology.faces),):
+                raise ValueError(f"{name}: double_sided has {ds.size} entries for {len(self.topology.faces)} faces")
+            self.double_sided = ds
 
     def render(self, vertices: np.ndarray, camera: Camera) -> ModelSilhouette:
         """Silhouette of the mesh posed at (N, 3) world ``vertices`` (metres) in ``camera``."""
@@ -66,7 +74,9 @@ class SilhouetteRenderer:
         uv, depth = project_vertices(v, camera)
         kept = faces_in_front(topo.faces, depth, self.near)
         front = front_facing(v, topo.faces, camera.center)
-        drawn = kept & front if self.cull_backfaces else kept
+        drawn = kept
+        if self.cull_backfaces:
+            drawn = kept & (front if self.double_sided is None else front | self.double_sided)
         mask = fill_triangles(uv, topo.faces[drawn], camera.size)
         contours = mask_contours(mask)
         candidates = contour_generator_edges(topo, front, kept)

@@ -21,8 +21,10 @@ from ..correspondence import mask_iou
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, solve_pose
+from ..cloth import Wind
 from . import views
-from .model import BodyModel
+from .model import BodyModel, PosedModel
+from .skirt_model import ClothState
 from .result import FrameResult
 from .settings import TrackerSettings
 
@@ -64,23 +66,29 @@ def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
 
 def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None],
                    x: np.ndarray, prior: TemporalPrior | None, settings: TrackerSettings,
-                   timer: StageTimer) -> tuple[np.ndarray, int]:
-    """ICP rounds against fixed segmentations; returns the pose and the solver iterations used."""
+                   timer: StageTimer, cloth: ClothState | None = None) -> tuple[PosedModel, int]:
+    """ICP rounds against fixed segmentations; returns the fitted model and the solver iterations used.
+
+    With a skirt, each round drapes it on the current pose (continuing from ``cloth``) and the pose solve
+    treats the draped particles as rigidly bound to the joints they hang from (paper §4): the skirt's
+    outline pulls on those joints; the next round re-drapes on the new pose.
+    """
     iterations = 0
+    posed = pose_model(model, x, cloth, timer)
     for _ in range(settings.icp_iterations):
-        with timer("silhouette"):
-            _, Vp = model.posed(x)
         cam_idx, model_idx, pixels, weights = [], [], [], []
         for ci, (cam, target) in enumerate(zip(cameras, targets)):
             if target is None:
                 continue
             with timer("silhouette"):
-                rim = model.renderer.render(Vp, cam).rim
+                rim = model.renderer.render(posed.vertices, cam).rim
                 rim_idx, rim_uv = rim.vertex_ids, rim.uv
             if rim_idx.size == 0:
                 continue
             with timer("correspond"):
                 mi, uv, w = views.match(rim_idx, rim_uv, target, settings)
+                if model.skirt is not None:  # the draped skirt is only an approximation of the cloth
+                    w = np.where(mi >= model.skin.n_vertices, w * settings.skirt_weight, w)
             cam_idx.append(np.full(mi.size, ci))
             model_idx.append(mi)
             pixels.append(uv)
@@ -90,34 +98,51 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
         with timer("solve"):
             corr = LineCorrespondences.from_pixels(cameras, np.concatenate(cam_idx), np.concatenate(model_idx),
                                                    np.concatenate(pixels), np.concatenate(weights))
-            sol = solve_pose(model.skin, corr, x, settings.solver, prior)
+            sol = solve_pose(posed.skin, corr, posed.x, settings.solver, prior)
         iterations += sol.iterations
-        step = np.abs(model.chain.local(x, sol.pose)).max()
-        x = sol.pose
+        step = np.abs(model.chain.local(posed.x, sol.pose)).max()
+        posed = pose_model(model, sol.pose, posed.cloth if posed.skirt is not None else cloth, timer)
         if step < settings.icp_tolerance:
             break
-    return x, iterations
+    return posed, iterations
+
+
+def pose_model(model: BodyModel, x: np.ndarray, cloth: ClothState | None, timer: StageTimer) -> PosedModel:
+    """``model.pose`` timed: skinning under "silhouette", draping under "drape"."""
+    if model.skirt is None:
+        with timer("silhouette"):
+            return model.pose(x)
+    t0 = time.perf_counter()
+    posed = model.pose(x, cloth)
+    total = time.perf_counter() - t0
+    drape = posed.skirt.result.times.get("total", 0.0) if posed.skirt is not None else 0.0
+    timer.seconds["drape"] += min(drape, total)
+    timer.seconds["silhouette"] += max(0.0, total - drape)
+    return posed
 
 
 def silhouette_ious(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None],
-                    x: np.ndarray, timer: StageTimer) -> np.ndarray:
+                    posed: PosedModel, timer: StageTimer) -> np.ndarray:
     """(C,) IoU of the projected model with each camera's segmentation (NaN where there is none)."""
     with timer("silhouette"):
-        _, Vp = model.posed(x)
         out = np.full(len(cameras), np.nan)
         for ci, (cam, target) in enumerate(zip(cameras, targets)):
             if target is not None:
-                out[ci] = mask_iou(model.renderer.render(Vp, cam).mask, target.mask)
+                out[ci] = mask_iou(model.renderer.render(posed.vertices, cam).mask, target.mask)
     return out
 
 
+def silhouette_error(ious: np.ndarray) -> float:
+    """1 - mean IoU over the cameras that have a segmentation (1 when none has)."""
+    return float(1.0 - np.nanmean(ious)) if np.any(np.isfinite(ious)) else 1.0
+
+
 def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
-                plates: Sequence[np.ndarray | None] | None, x: np.ndarray, settings: TrackerSettings,
+                plates: Sequence[np.ndarray | None] | None, posed: PosedModel, settings: TrackerSettings,
                 timer: StageTimer) -> list[views.ViewTarget | None]:
-    """Segment every camera's image with the model projected in pose ``x`` as the shape prior."""
+    """Segment every camera's image with the posed model (legs and skirt) projected as the shape prior."""
     with timer("silhouette"):
-        _, Vp = model.posed(x)
-        priors = [model.renderer.render(Vp, cam).mask for cam in cameras]
+        priors = [model.renderer.render(posed.vertices, cam).mask for cam in cameras]
     targets: list[views.ViewTarget | None] = []
     with timer("segment"):
         for ci, image in enumerate(images):
@@ -132,50 +157,108 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
 def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                 plates: Sequence[np.ndarray | None] | None, frame: int, x_pred: np.ndarray,
                 settings: TrackerSettings, timer: StageTimer | None = None,
-                prior_pose: np.ndarray | None = None) -> FrameResult:
+                prior_pose: np.ndarray | None = None, cloth: ClothState | None = None) -> FrameResult:
     """Track one frame from the predicted pose ``x_pred`` ((P,) pose vector); the temporal prior pulls
-    towards ``prior_pose`` (default: the prediction)."""
+    towards ``prior_pose`` (default: the prediction). ``cloth``: the skirt's state after the previous frame."""
     timer = timer or StageTimer()
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
     weights = prior_weights(model, settings)
     pull = x_pred if prior_pose is None else prior_pose
     prior = TemporalPrior(pose=pull.copy(), weights=weights) if np.any(weights > 0) else None
-    x = x_pred.copy()
+    posed = pose_model(model, x_pred, cloth, timer)
     iterations = 0
     targets: list[views.ViewTarget | None] = []
+    ious = np.full(len(cameras), np.nan)
     for _ in range(max(1, settings.outer_iterations)):
-        targets = segment_all(model, cameras, images, plates, x, settings, timer)
-        x, it = fit_to_targets(model, cameras, targets, x, prior, settings, timer)
+        targets = segment_all(model, cameras, images, plates, posed, settings, timer)
+        posed, it = fit_to_targets(model, cameras, targets, posed.x, prior, settings, timer, posed.cloth)
         iterations += it
-    ious = silhouette_ious(model, cameras, targets, x, timer)
-    error = float(1.0 - np.nanmean(ious)) if np.any(np.isfinite(ious)) else 1.0
+        ious = silhouette_ious(model, cameras, targets, posed, timer)
+        if model.skirt is not None and settings.wind_search_rounds > 0:
+            posed, ious = estimate_wind(model, cameras, targets, posed, ious, settings, timer)
+    error = silhouette_error(ious)
     tried = 0
     if settings.samples > 1 and error > settings.resample_error:
-        x, error, ious, it, tried = resample(model, cameras, targets, x, prior, settings, timer)
+        posed, error, ious, it, tried = resample(model, cameras, targets, posed, prior, settings, timer)
         iterations += it
     timer.seconds["total"] = time.perf_counter() - t0
-    return FrameResult(frame=frame, pose=x, iou=ious, error=error, iterations=iterations,
-                       timings=dict(timer.seconds), samples_tried=tried)
+    return FrameResult(frame=frame, pose=posed.x, iou=ious, error=error, iterations=iterations,
+                       timings=dict(timer.seconds), samples_tried=tried, skirt=posed.skirt)
 
 
-def resample(model: BodyModel, cameras, targets, x, prior, settings: TrackerSettings, timer: StageTimer):
+def estimate_wind(model: BodyModel, cameras, targets, posed: PosedModel, ious: np.ndarray,
+                  settings: TrackerSettings, timer: StageTimer) -> tuple[PosedModel, np.ndarray]:
+    """Wind sampling (paper §3-4): with the pose fixed, try wind directions and forces around the current
+    estimate (and no wind) and keep the draping with the smallest silhouette error.
+
+    A coordinate search: each round tries the direction turned by +-``wind_turn_deg`` and the force
+    changed by +-``wind_force_step_deg``; the step sizes halve when nothing improves.
+    """
+    best, best_ious = posed, ious
+    best_err = silhouette_error(ious)
+    wind = posed.skirt.wind if posed.skirt is not None else None
+    heading = wind_heading(wind) if wind is not None else 0.0
+    force = wind.force_deg if wind is not None else 0.0
+    turn, step = settings.wind_turn_deg, settings.wind_force_step_deg
+    tried: set[tuple[float, float]] = {(round(heading, 3), round(force, 3))}
+    start = posed.skirt.result.draped_local if posed.skirt is not None else None
+    for _ in range(settings.wind_search_rounds):
+        improved = False
+        candidates = [(heading + turn, force), (heading - turn, force), (heading, force + step),
+                      (heading, max(0.0, force - step))]
+        if force == 0.0:  # no wind yet: every direction is a neighbour
+            candidates = [(h, step) for h in np.arange(0.0, 360.0, settings.wind_turn_deg)]
+        for h, f in candidates:
+            key = (round(h % 360.0, 3), round(f, 3))
+            if key in tried:
+                continue
+            tried.add(key)
+            trial = pose_model(model, posed.x, ClothState(wind=wind_from(h, f), start=start), timer)
+            trial_ious = silhouette_ious(model, cameras, targets, trial, timer)
+            err = silhouette_error(trial_ious)
+            if err < best_err - 1e-6:
+                best, best_ious, best_err, improved = trial, trial_ious, err, True
+        if improved:
+            w = best.skirt.wind
+            heading, force = (wind_heading(w), w.force_deg) if w is not None else (heading, 0.0)
+        else:
+            turn, step = turn / 2, step / 2
+    return best, best_ious
+
+
+def wind_from(heading_deg: float, force_deg: float) -> Wind | None:
+    """A wind blowing towards pelvis-frame heading ``heading_deg`` (0 = +Y, the subject's back; 90 = -X,
+    its right) with the force angle ``force_deg``; None for no force."""
+    if force_deg <= 0:
+        return None
+    h = np.deg2rad(heading_deg)
+    return Wind(direction=np.array([-np.sin(h), np.cos(h), 0.0]), force_deg=float(force_deg))
+
+
+def wind_heading(wind: Wind) -> float:
+    """Inverse of :func:`wind_from`'s direction: the heading in degrees, [0, 360)."""
+    d = np.asarray(wind.direction, float)
+    return float(np.rad2deg(np.arctan2(-d[0], d[1])) % 360.0)
+
+
+def resample(model: BodyModel, cameras, targets, posed: PosedModel, prior, settings: TrackerSettings,
+             timer: StageTimer):
     """Sampling of neighbouring start poses (§2.4): keep the one with the smallest silhouette error."""
     chain = model.chain
     spreads = np.full(chain.layout.size, np.deg2rad(settings.sample_spread_deg))
     spreads[3:6] = settings.sample_spread_m
     spent = [0]
+    cloth = posed.cloth
 
-    def solve(start):
-        pose, it = fit_to_targets(model, cameras, targets, start, prior, settings, timer)
+    def solve(start: np.ndarray) -> PosedModel:
+        p, it = fit_to_targets(model, cameras, targets, start, prior, settings, timer, cloth)
         spent[0] += it
-        return pose
+        return p
 
-    def error_of(pose):
-        ious = silhouette_ious(model, cameras, targets, pose, timer)
-        return float(1.0 - np.nanmean(ious))
+    def error_of(p: PosedModel) -> float:
+        return silhouette_error(silhouette_ious(model, cameras, targets, p, timer))
 
-    result = best_of_samples(chain, x, solve, error_of, spreads, settings.samples, seed=settings.seed)
-    best = result.best
-    ious = silhouette_ious(model, cameras, targets, best, timer)
-    return best, float(result.best_error), ious, spent[0], len(result.starts)
+    result = best_of_samples(chain, posed.x, solve, error_of, spreads, settings.samples, seed=settings.seed)
+    ious = silhouette_ious(model, cameras, targets, result.best, timer)
+    return result.best, float(result.best_error), ious, spent[0], len(result.starts)

@@ -6,10 +6,35 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kinematics.chain import ChainPose, KinematicChain
 from ..cloth.mesh_distance import orient_outward
+from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.skinning import Skin
 from ..silhouette import SilhouetteRenderer
+from .skirt_model import ClothState, DrapedSkirt, SkirtModel
+
+
+@dataclass
+class PosedModel:
+    """The model in one pose: what is projected and what the solver differentiates.
+
+    Attributes:
+        x: (P,) the pose vector.
+        fk: its forward kinematics.
+        vertices: (N + S, 3) posed world vertices, metres: the body's N, then the skirt's S particles.
+        skin: the body's skin, or the body and the draped skirt bound to its hanging joints (same order).
+        skirt: the draped skirt (None without one).
+    """
+
+    x: np.ndarray
+    fk: ChainPose
+    vertices: np.ndarray
+    skin: Skin
+    skirt: DrapedSkirt | None = None
+
+    @property
+    def cloth(self) -> ClothState | None:
+        """The state the next draping continues from."""
+        return ClothState.after(self.skirt)
 
 
 @dataclass
@@ -21,19 +46,30 @@ class BodyModel:
         faces: (M, 3) triangles over the skin's vertices (re-wound consistently outwards on construction;
             ``faces_flipped`` counts the triangles that were turned).
         bone_of_joint: chain joint name -> the armature bone it drives (for baking).
+        skirt: the skirt draped on every pose (paper §4), None for the body alone (``--no-cloth``).
+        renderer: silhouettes of the body and the skirt as one mesh (the skirt's faces double-sided).
     """
 
     skin: Skin
     faces: np.ndarray
     bone_of_joint: dict[str, str]
+    skirt: SkirtModel | None = None
     renderer: SilhouetteRenderer = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         # rims and back-face culling need outward normals; user meshes are often wound inconsistently
         self.faces, self.faces_flipped = orient_outward(self.skin.rest_vertices, np.asarray(self.faces, dtype=np.int64))
-        # masks and rims of the posed body; the edge topology is built once here
-        self.renderer = SilhouetteRenderer(self.faces, self.skin.n_vertices, rim_tolerance=0.75, cull_backfaces=True,
-                                           name=self.skin.name)
+        faces, n = self.faces, self.skin.n_vertices
+        double = np.zeros(len(faces), bool)
+        if self.skirt is not None:
+            skirt_faces = self.skirt.grid.faces() + n
+            faces = np.concatenate([faces, skirt_faces])
+            double = np.concatenate([double, np.ones(len(skirt_faces), bool)])
+            n += self.skirt.n_particles
+        # masks and rims of the posed model; the edge topology is built once here
+        self.renderer = SilhouetteRenderer(faces, n, rim_tolerance=0.75, cull_backfaces=True, name=self.skin.name,
+                                           double_sided=double)
+        self._last: tuple[bytes, ClothState | None, PosedModel] | None = None
 
     @property
     def chain(self) -> KinematicChain:
@@ -43,6 +79,25 @@ class BodyModel:
         """Forward kinematics of pose ``x`` and the (N, 3) posed vertices, metres."""
         fk = self.chain.forward(x)
         return fk, self.skin.pose_points(fk)
+
+    def pose(self, x: np.ndarray, cloth: ClothState | None = None) -> PosedModel:
+        """The model posed at ``x``, the skirt draped on it continuing from ``cloth`` (wind, warm start).
+
+        The last call is remembered: asking again for the same pose and state costs nothing.
+        """
+        x = np.asarray(x, dtype=np.float64)
+        key = x.tobytes()
+        if self._last is not None and self._last[0] == key and self._last[1] is cloth:
+            return self._last[2]
+        fk, V = self.posed(x)
+        if self.skirt is None:
+            out = PosedModel(x.copy(), fk, V, self.skin)
+        else:
+            draped = self.skirt.drape(fk, V, cloth.wind if cloth else None, cloth.start if cloth else None)
+            out = PosedModel(x.copy(), fk, np.concatenate([V, draped.points]),
+                             Skin.concatenate([self.skin, draped.skin], name=self.skin.name), draped)
+        self._last = (key, cloth, out)
+        return out
 
     def rest_centroid(self) -> np.ndarray:
         """(3,) centroid of the rest vertices, metres."""

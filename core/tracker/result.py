@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .skirt_model import DrapedSkirt
+
 
 @dataclass
 class FrameResult:
@@ -19,6 +21,7 @@ class FrameResult:
         iterations: pose-solver linearisations spent on the frame.
         timings: seconds per stage ("read", "segment", "silhouette", "correspond", "solve", "total").
         samples_tried: start poses tried by the sampling step (0 when not needed).
+        skirt: the skirt draped on the frame's pose, with the wind estimate (None without the cloth model).
     """
 
     frame: int
@@ -28,6 +31,7 @@ class FrameResult:
     iterations: int
     timings: dict[str, float] = field(default_factory=dict)
     samples_tried: int = 0
+    skirt: DrapedSkirt | None = None
 
     @property
     def confidence(self) -> float:

@@ -36,8 +36,14 @@ class TrackerSettings:
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.
         headings: initial headings tried on the first frame, degrees.
+        initial_stride_deg: hip flexion of the strides (one leg forward, the other back) tried at every heading.
+        search_scale: image scale of the first frame's search (the best few are refined at full size).
         initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
             start poses at the two best headings.
+        skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
+            kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims).
+        wind_search_rounds: rounds of the wind search after each pose fit when the model has a skirt (0: no
+            wind); wind_turn_deg / wind_force_step_deg: its initial direction and force steps, degrees.
         lost_iou: a view is counted as lost below this IoU (reported, not fatal).
         seed: seed of the sampling (same seed, same result).
     """
@@ -63,7 +69,13 @@ class TrackerSettings:
     sample_spread_deg: float = 8.0
     sample_spread_m: float = 0.03
     headings: tuple[float, ...] = tuple(range(0, 360, 30))
+    initial_stride_deg: float = 20.0
+    search_scale: float = 0.5
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
+    skirt_weight: float = 1.0
+    wind_search_rounds: int = 2
+    wind_turn_deg: float = 45.0
+    wind_force_step_deg: float = 10.0
     lost_iou: float = 0.6
     seed: int = 0

@@ -14,11 +14,12 @@ import cv2
 import numpy as np
 
 from ..camera import Camera
-from .frame import StageTimer, fit_to_targets, neutral_prior, silhouette_ious, track_frame
+from .frame import StageTimer, fit_to_targets, neutral_prior, pose_model, silhouette_error, silhouette_ious, track_frame
 from .initialise import heading_candidates, silhouette_centre
 from .model import BodyModel
 from .result import FrameResult
 from .settings import TrackerSettings
+from .skirt_model import ClothState
 from . import views
 
 
@@ -45,10 +46,15 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
 def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                        plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
                        timer: StageTimer) -> list[np.ndarray]:
-    """First-frame pose guesses: the rest pose at the silhouettes' centre fitted at several headings and
-    hip / knee flexions; returns the best fit and the best fit turned by 180 deg about the vertical, the
-    better one first. A subject standing straight looks much the same from behind (only the feet and
-    the knees' bending direction tell), so the tracker keeps both until the first frame is fitted."""
+    """First-frame pose guesses; returns the best fit and the best fit turned by 180 deg about the vertical,
+    the better one first. A subject standing straight looks much the same from behind (only the feet and
+    the knees' bending direction tell), so the tracker keeps both until the first frame is fitted.
+
+    The search runs on images downscaled by ``settings.search_scale``: the rest pose placed at the
+    silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
+    the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
+    flexions; the best few are refined at full resolution.
+    """
     masks = [views.foreground_mask(img, plates[i] if plates is not None else None)
              if img is not None else None for i, img in enumerate(images)]
     usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
@@ -58,27 +64,67 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
     centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
     targets = [initial_target(img, m, plates[i] if plates is not None else None, settings)
                for i, (img, m) in enumerate(zip(images, masks))]
+    small_cams, small_targets = _downscaled(cameras, targets, settings.search_scale)
     coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
 
-    def solve(x, s=settings):
-        return fit_to_targets(model, cameras, targets, x, neutral_prior(model, x, settings.neutral_weight), s, timer)[0]
+    def solve(x, s=settings, cams=cameras, tg=targets):
+        return fit_to_targets(model, cams, tg, x, neutral_prior(model, x, settings.neutral_weight), s, timer)[0].x
 
-    def error(x):
-        return 1.0 - float(np.nanmean(silhouette_ious(model, cameras, targets, x, timer)))
+    def error(x, cams=cameras, tg=targets):
+        return silhouette_error(silhouette_ious(model, cams, tg, pose_model(model, x, None, timer), timer))
 
-    fits = [solve(x, coarse) for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)]
-    order = np.argsort([error(x) for x in fits])
-    # The rest pose's straight legs are far from most first frames (mid-stride, knees up): try a grid of
-    # hip and knee flexions at the two best headings, refine the best few fully.
-    starts = [leg for i in order[:2] for leg in leg_grid(model.chain, fits[i], settings)]
-    coarse_fits = [solve(x, coarse) for x in starts]
-    best_few = np.argsort([error(x) for x in coarse_fits])[:3]
+    def search(x):
+        return solve(x, coarse, small_cams, small_targets)
+
+    def search_error(x):
+        return error(x, small_cams, small_targets)
+
+    stride = np.deg2rad(settings.initial_stride_deg)
+    at_headings = [leg for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)
+                   for leg in _with_legs(model.chain, x, [(0.0, 0.0), (stride, -stride), (-stride, stride)])]
+    fits = [search(x) for x in at_headings]
+    errs = np.array([search_error(x) for x in fits]).reshape(len(settings.headings), -1).min(axis=1)
+    best_headings = np.argsort(errs)[:2]
+    # at the two best headings: a grid of hip and knee flexions, started from each heading's best fit
+    k = len(fits) // len(settings.headings)
+    per_heading = [fits[i * k:(i + 1) * k] for i in range(len(settings.headings))]
+    starts = [leg for h in best_headings for leg in leg_grid(model.chain, per_heading[h][0], settings)]
+    coarse_fits = [search(x) for x in starts] + [f for h in best_headings for f in per_heading[h]]
+    best_few = np.argsort([search_error(x) for x in coarse_fits])[:3]
     refined = [solve(coarse_fits[i]) for i in best_few]
     best = min(refined, key=error)
     turn = np.zeros(model.chain.layout.size)
     turn[2] = np.pi
     turned = solve(model.chain.retract(best, turn))
     return sorted([best, turned], key=error)
+
+
+def _downscaled(cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None], scale: float
+                ) -> tuple[list[Camera], list[views.ViewTarget | None]]:
+    """Cameras and segmentation targets at ``scale`` times the resolution (area-averaged masks)."""
+    if scale >= 1.0:
+        return list(cameras), list(targets)
+    cams, out = [], []
+    for cam, t in zip(cameras, targets):
+        size = (max(8, round(cam.size[0] * scale)), max(8, round(cam.size[1] * scale)))
+        cams.append(cam.resized(size))
+        out.append(None if t is None else views.target_from_mask(
+            cv2.resize(t.mask.astype(np.float32), size, interpolation=cv2.INTER_AREA) >= 0.5))
+    return cams, out
+
+
+def _with_legs(chain, x: np.ndarray, hips: Sequence[tuple[float, float]]) -> list[np.ndarray]:
+    """``x`` with each (left, right) hip flexion, radians (chains without hip DoF names: ``x`` alone)."""
+    try:
+        il, ir = chain.layout.index("thigh.L:0"), chain.layout.index("thigh.R:0")
+    except Exception:
+        return [x]
+    out = []
+    for hl, hr in hips:
+        y = x.copy()
+        y[il], y[ir] = hl, hr
+        out.append(chain.clamp(y))
+    return out
 
 
 def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.ndarray | None,
@@ -125,7 +171,8 @@ def first_frame(model: BodyModel, cameras, images, plates, frame: int, x: np.nda
     neutral[6:] = 0.0
     result = track_frame(model, cameras, images, plates, frame, x, settings, timer, prior_pose=neutral)
     neutral[:6] = result.pose[:6]
-    return track_frame(model, cameras, images, plates, frame, result.pose, settings, timer, prior_pose=neutral)
+    return track_frame(model, cameras, images, plates, frame, result.pose, settings, timer, prior_pose=neutral,
+                       cloth=ClothState.after(result.skirt))
 
 
 def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[int], Sequence[np.ndarray | None]],
@@ -164,7 +211,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
             for results in hypotheses:
                 history = [r.pose for r in results[-2:]]
                 results.append(track_frame(model, cameras, images, plates, frame, predict(model, history, settings),
-                                           settings, timer))
+                                           settings, timer, cloth=ClothState.after(results[-1].skirt)))
         if len(hypotheses) > 1 and not _decided(hypotheses, settings):
             continue
         if len(hypotheses) > 1:

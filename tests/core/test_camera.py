@@ -56,6 +56,26 @@ class TestProject:
         np.testing.assert_allclose(a.project(X, distort=False), b.project(X), atol=1e-12)
 
 
+class TestResized:
+    def test_pinned_numbers(self):
+        cam = Camera("c", [[100, 0, 49.5], [0, 200, 39.5], [0, 0, 1]], [], np.eye(3), [0, 0, 0], (100, 80))
+        half = cam.resized((50, 40))
+        np.testing.assert_allclose(half.K, [[50, 0, 24.5], [0, 100, 19.5], [0, 0, 1]], atol=1e-12)
+        assert half.size == (50, 40)
+
+    def test_matches_an_area_downscaled_image(self):
+        cam = make_camera(dist=(-0.2, 0.05, 0.001, -0.001))
+        X = points_in_view(cam, 50)
+        half = cam.resized((320, 240))
+        # a pixel centre u of the full image is at 0.5 (u + 0.5) - 0.5 in the half-size one (cv2.INTER_AREA)
+        np.testing.assert_allclose(half.project(X), 0.5 * (cam.project(X) + 0.5) - 0.5, atol=1e-9)
+        img = np.zeros((480, 640), np.uint8)
+        img[100:104, 200:204] = 255  # a 4x4 block: its centre (201.5, 101.5)
+        small = cv2.resize(img, (320, 240), interpolation=cv2.INTER_AREA)
+        v, u = np.nonzero(small == 255)
+        np.testing.assert_allclose([u.mean(), v.mean()], 0.5 * (np.array([201.5, 101.5]) + 0.5) - 0.5)
+
+
 class TestUndistort:
     @pytest.mark.parametrize("dist,fisheye", [((-0.05, 0.15, -1e-4, 6e-4), False),
                                               ((-0.338, 0.0967, -0.00135, 0.00316, -0.00375), False),

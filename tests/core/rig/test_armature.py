@@ -69,3 +69,18 @@ class TestArmatureData:
         bones = [Bone("a", "b", np.zeros(3), np.ones(3), np.eye(4)), Bone("b", "a", np.zeros(3), np.ones(3), np.eye(4))]
         with pytest.raises(RigError, match="parent cycle"):
             ArmatureData("Rig", bones)
+
+    def test_single_precision_rest_matrix_is_made_rigid(self):
+        """Blender stores matrix_local in float32, up to ~6e-5 off orthonormal for a spread thigh."""
+        M = bone_rest_matrix([0, 0, 1], [0.1, 0.05, 0.55])
+        noisy = M.copy()
+        noisy[:3, :3] += np.array([[6e-5, 0, 1e-5], [0, -4e-5, 0], [2e-5, 0, 5e-5]])
+        arm = ArmatureData("Rig", [Bone("a", None, np.array([0, 0, 1.0]), np.array([0.1, 0.05, 0.55]), noisy)])
+        R = arm.bone("a").rest_local[:3, :3]
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-14)
+        np.testing.assert_allclose(R, M[:3, :3], atol=2e-4)
+
+    def test_not_a_rotation(self):
+        bad = np.diag([1.0, 1.0, 1.1, 1.0])
+        with pytest.raises(RigError, match="bone 'a': rest_local must be a rigid 4x4 matrix"):
+            ArmatureData("Rig", [Bone("a", None, np.zeros(3), np.ones(3), bad)])

@@ -1,0 +1,107 @@
+"""core/tracker with the cloth model (paper §4): a capsule subject in a kinematically draped skirt."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drapecap.core.cloth import Wind, skirt_from_measures
+from drapecap.core.tracker.frame import wind_from, wind_heading
+from drapecap.core.tracker.model import BodyModel
+from drapecap.core.tracker.settings import TrackerSettings
+from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_rest_frame
+from drapecap.core.tracker.track import track
+
+from .capsule_scene import backgrounds, capsule_model, ring_cameras, walk_poses
+from .test_track import knee_errors_deg, rough_start
+
+
+def skirted(model: BodyModel) -> BodyModel:
+    grid = skirt_from_measures(0.85, 1.6, 0.5, rings=12, columns=32, waist_height=-0.05)
+    T = pelvis_rest_frame([0, 0, 1.0], [0, -1.0, 0], [0, 0, 1.0])
+    skirt = SkirtModel.build(model.skin, model.faces, grid, T)
+    return BodyModel(skin=model.skin, faces=model.faces, bone_of_joint=model.bone_of_joint, skirt=skirt)
+
+
+def render_skirted(model: BodyModel, cameras, plates, x, wind: Wind | None, seed=0) -> list[np.ndarray]:
+    """The legs and the skirt draped with ``wind`` filled flat over the plates, with pixel noise."""
+    rng = np.random.default_rng(seed)
+    posed = model.pose(x, ClothState(wind=wind))
+    images = []
+    for cam, plate in zip(cameras, plates):
+        img = plate.astype(float).copy()
+        img[model.renderer.render(posed.vertices, cam).mask] = [70, 90, 160]
+        img += rng.normal(0, 3.0, img.shape)
+        images.append(np.clip(img, 0, 255).astype(np.uint8))
+    return images
+
+
+def capsule_only(model: BodyModel) -> BodyModel:
+    """The same body without the skirt (the cloth model off)."""
+    return BodyModel(skin=model.skin, faces=model.faces, bone_of_joint=model.bone_of_joint)
+
+
+class TestWindFrom:
+    def test_heading_convention(self):
+        np.testing.assert_allclose(wind_from(0.0, 10.0).direction, [0, 1, 0], atol=1e-12)  # towards the back
+        np.testing.assert_allclose(wind_from(90.0, 10.0).direction, [-1, 0, 0], atol=1e-12)  # towards the right
+        assert wind_from(45.0, 0.0) is None
+
+    def test_round_trip(self):
+        for h in (0.0, 30.0, 135.0, 271.5):
+            assert abs(wind_heading(wind_from(h, 5.0)) - h) < 1e-9
+
+
+class TestSkirtModelDrape:
+    def test_particles_follow_the_joints_they_hang_from(self):
+        model = skirted(capsule_model())
+        x = walk_poses(model, 1)[0]
+        posed = model.pose(x)
+        skin, joints = posed.skirt.skin, posed.skirt.joints
+        np.testing.assert_allclose(skin.pose_points(posed.fk), posed.skirt.points, atol=1e-9)
+        names = [model.chain.joints[j].name for j in np.unique(joints)]
+        assert "pelvis" in names and any(n.startswith("thigh") for n in names)
+        # bending a knee moves no particle hanging from the pelvis
+        y = x.copy()
+        y[model.chain.layout.index("shin.L:0")] += 0.3
+        moved = np.linalg.norm(skin.pose_points(model.chain.forward(y)) - posed.skirt.points, axis=1)
+        assert np.all(moved[joints == model.chain.joint_index("pelvis")] < 1e-12)
+
+    def test_warm_start_and_cache(self):
+        model = skirted(capsule_model())
+        x = walk_poses(model, 1)[0]
+        a = model.pose(x)
+        assert model.pose(x) is a  # same pose, same state: remembered
+        b = model.pose(x, a.cloth)
+        assert b is not a and b.skirt.result.iterations <= a.skirt.result.iterations
+
+
+class TestTrackWithSkirt:
+    def test_cloth_model_tracks_a_skirted_walk(self):
+        model = skirted(capsule_model())
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 4)
+        wind = wind_from(20.0, 12.0)
+        frames = {k + 1: render_skirted(model, cams, plates, x, wind, seed=k) for k, x in enumerate(truth)}
+        settings = TrackerSettings(segment=False, icp_iterations=6)
+        start = rough_start(model, truth[0])
+        results = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
+                             start_pose=start))
+        err = knee_errors_deg(model, [r.pose for r in results], truth)
+        iou = np.array([r.iou for r in results])
+        bare = list(track(capsule_only(model), cams, lambda f: frames[f], list(frames), settings, plates=plates,
+                          start_pose=start))
+        bare_err = knee_errors_deg(model, [r.pose for r in bare], truth)
+        bare_iou = np.array([r.iou for r in bare])
+        print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "IoU", iou.mean().round(3),
+              "| without: ", np.round(bare_err, 2).tolist(), "IoU", bare_iou.mean().round(3),
+              "| winds", [(round(wind_heading(r.skirt.wind)), r.skirt.wind.force_deg) if r.skirt.wind else None
+                          for r in results])
+        assert all(r.skirt is not None for r in results)
+        # Measured 3.9 deg mean (the knees are hidden under the skirt; re-draping after each pose step is
+        # not smooth in the pose, so the fit settles a few degrees off even from the true pose) against
+        # 35-50 deg without the cloth model, whose legs are dragged out to the skirt's outline.
+        assert err.mean() < 5.0
+        assert bare_err.mean() > 3 * err.mean()
+        assert iou.mean() > bare_iou.mean() + 0.03
+        assert all(r.timings.get("drape", 0) > 0 for r in results)
