@@ -157,10 +157,9 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
     t2 = time.perf_counter()
     rv, rh = skirt.rest_vertical, skirt.rest_horizontal
     before = free_edge_stretch(state.P, state.fixed, rv, rh)
-    P, sweeps, sd = settle(state, body, rv, rh, params)
+    P, sweeps, sd, slid = settle(state, body, rv, rh, params)
     t3 = time.perf_counter()
-    # contacts that slid off the skin while reconstraining are free particles again
-    fixed = state.fixed & (state.pinned | (sd < params.threshold))
+    fixed = state.fixed & ~(slid & (sd >= params.threshold))  # slid off the skin: free again
     min_sd = float(sd[~state.pinned].min())
     after = free_edge_stretch(P, fixed, rv, rh)
     result = DrapeResult(P, fixed, hanging_pivots(fixed, P), skirt.faces(),
@@ -170,15 +169,16 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
 
 
 def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
-           params: DrapeParams) -> tuple[np.ndarray, int, np.ndarray]:
+           params: DrapeParams) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
     """Reconstrain the free particles (Fig. 8), keeping them out of the body, then push every
     unpinned particle (fixed ones too) to ``margin`` outside it.
 
     When the free particles alone cannot meet the threshold (contacts farther apart than the cloth
     between them allows), the contacts get ``params.contact_slide`` as inverse mass and slide.
 
-    Returns positions (R, C, 3), the number of constraint sweeps and the (R, C) signed distances
-    of the unpinned particles afterwards (lower bounds beyond ~0.1 m; 0 for the pinned ones).
+    Returns positions (R, C, 3), the number of constraint sweeps, the (R, C) signed distances
+    of the unpinned particles afterwards (lower bounds beyond ~0.1 m; 0 for the pinned ones) and
+    the (R, C) mask of the contacts that slid.
     """
     free = (~state.fixed).astype(np.float64)
     slide = None
@@ -191,6 +191,7 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
                             collider=body, margin=params.margin,
                             distance=state.sd, stall_weights=slide,
                             relaxation=params.reconstrain_relaxation)
+    slid = state.fixed & np.any(P != state.P, axis=-1)
     movable = ~state.pinned
     # bounded: reconstraining kept every particle out of the body or within its reach
     sd = np.zeros(movable.shape)  # the pinned waistband: on the pelvis
@@ -200,4 +201,4 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
     else:
         P[movable] = body.push_out(P[movable], params.margin, upper_bound=params.query_bound)
         sd[movable] = body.signed_distance(P[movable], upper_bound=_DIAG_BOUND)
-    return P, sweeps, sd
+    return P, sweeps, sd, slid

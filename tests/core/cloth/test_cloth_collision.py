@@ -74,6 +74,24 @@ class TestPushOut:
         np.testing.assert_array_equal(Q[outside], P[outside])  # far enough: untouched
 
 
+class TestPushOutWithDistance:
+    def test_same_points_as_one_push_out_pass_and_their_distances(self, cylinder) -> None:
+        _, _, body = cylinder
+        P = np.vstack([_side_points(300, -0.02, 0.02, seed=5), [[0.5, 0.0, 0.4]]])  # last: far away
+        Q, sd = body.push_out_with_distance(P, 0.005, upper_bound=0.05)
+        np.testing.assert_array_equal(Q, body.push_out(P, 0.005, passes=1, upper_bound=0.05))
+        before = body.signed_distance(P, upper_bound=0.05)
+        moved = before < 0.005
+        assert moved.any() and (~moved[:-1]).any()
+        np.testing.assert_array_equal(sd[moved], 0.005)  # moved: at the margin
+        stay = ~moved
+        stay[-1] = False
+        np.testing.assert_array_equal(sd[stay], before[stay])  # untouched: their distance
+        assert sd[-1] == 0.05 - 0.5 * body.spacing  # no sample within the bound: a lower bound
+        truth = capped_cylinder_sd(Q, P0, P1, RADIUS)
+        assert np.all(truth >= sd - 1e-3)  # lower bounds up to the 1 mm tangent-plane error
+
+
 class TestSurfaceSampler:
     def test_pose_rebuild_matches_fresh_build(self) -> None:
         V, F, _, _ = legs_body()

@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from drapecap.core.cloth.collision import CollisionBody
+from drapecap.core.cloth.constraints import contacts_too_far, free_edge_stretch, reconstrain
 from drapecap.core.cloth.grid import edge_lengths, skirt_from_measures
-from drapecap.core.cloth.constraints import free_edge_stretch, reconstrain
+from drapecap.core.cloth.primitives import capped_cylinder_sd, cylinder_mesh
 
 MAX_STRETCH = 1.1  # the pinned threshold: no free edge longer than 1.1 x rest afterwards
 
@@ -51,12 +53,108 @@ class TestReconstrain:
         np.testing.assert_array_equal(Q, P)
         assert sweeps == 0
 
+    def test_over_relaxation_needs_fewer_sweeps(self) -> None:
+        g, fixed, P = _stretched(1)
+        _, plain = reconstrain(P, ~fixed, g.rest_vertical, g.rest_horizontal, MAX_STRETCH, 200)
+        Q, relaxed = reconstrain(P, ~fixed, g.rest_vertical, g.rest_horizontal, MAX_STRETCH, 200, relaxation=1.5)
+        assert 0 < relaxed < plain < 200
+        assert free_edge_stretch(Q, fixed, g.rest_vertical, g.rest_horizontal) <= MAX_STRETCH + 1e-12
+
+    def test_stall_weights_let_contacts_slide(self) -> None:
+        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
+        fixed = np.zeros((6, 12), bool)
+        fixed[0] = True
+        fixed[3, [2, 4]] = True  # two contacts with one free particle between them ...
+        P = g.local.copy()
+        P[3, 4] += 0.8 * (P[3, 4] - P[3, 3])  # ... pulled 1.8 x its rest distance apart
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        assert contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
+        held, _ = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 200)
+        assert free_edge_stretch(held, fixed, rv, rh) > 1.3  # the free particle alone cannot bridge it
+        slide = np.where(fixed, 0.3, 1.0)
+        slide[0] = 0.0  # the waistband stays
+        Q, sweeps = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 200, stall_weights=slide)
+        assert sweeps < 200
+        assert free_edge_stretch(Q, fixed, rv, rh) <= MAX_STRETCH + 1e-12
+        assert np.linalg.norm(Q[3, 4] - P[3, 4]) > 0.01  # the contact slid
+        np.testing.assert_array_equal(Q[0], P[0])
+
+    def test_a_pull_across_a_limb_stops_at_it(self) -> None:
+        # a free particle at x = +0.15 tied (rest 5 cm) to a fixed one at x = -0.15 across a
+        # vertical cylinder of radius 8 cm: the straight pull would carry it through the limb
+        V, F = cylinder_mesh([0.0, 0, 0], [0.0, 0, 1.0], 0.08, rings=21, segments=48)
+        body = CollisionBody.build(V, F)
+        P = np.zeros((2, 4, 3))
+        P[0] = [[-0.15, 0, 0.9], [0.15, 0, 0.9], [0.15, 0.5, 0.9], [-0.15, 0.5, 0.9]]
+        P[1] = [[-0.15, 0, 0.5], [0.15, 0, 0.5], [0.15, 0.5, 0.5], [-0.15, 0.5, 0.5]]
+        v, h = edge_lengths(P)
+        rv, rh = 10 * v, 10 * h  # everything slack ...
+        rh[1, 0] = 0.05  # ... but the edge across the limb
+        fixed = np.ones((2, 4), bool)
+        fixed[1, 1] = False
+        sd = body.signed_distance(P.reshape(-1, 3)).reshape(2, 4)
+        Q, _ = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 50, collider=body, margin=0.002, distance=sd)
+        assert Q[1, 1, 0] > 0.08  # still on its own side, against the limb
+        assert capped_cylinder_sd(Q[1, 1][None], [0.0, 0, 0], [0.0, 0, 1.0], 0.08)[0] > 0.0
+        # without the per-sweep limit the first projection jumps through the cylinder
+        T, _ = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 50, collider=body, margin=0.002, distance=sd,
+                           max_move=1.0)
+        assert T[1, 1, 0] < 0.0
+
     def test_bad_shapes(self) -> None:
         g, fixed, P = _stretched()
         with pytest.raises(ValueError, match="rest lengths"):
             reconstrain(P, ~fixed, g.rest_vertical[1:], g.rest_horizontal)
         with pytest.raises(ValueError, match="target"):
             reconstrain(P, ~fixed, g.rest_vertical, g.rest_horizontal, 1.1, target=1.2)
+        with pytest.raises(ValueError, match="relaxation"):
+            reconstrain(P, ~fixed, g.rest_vertical, g.rest_horizontal, 1.1, relaxation=2.0)
+        with pytest.raises(ValueError, match="stall_weights"):
+            reconstrain(P, ~fixed, g.rest_vertical, g.rest_horizontal, 1.1, stall_weights=np.ones((2, 2)))
+
+
+class TestContactsTooFar:
+    def _grid(self):
+        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
+        fixed = np.zeros((6, 12), bool)
+        fixed[0] = True
+        return g, fixed, g.local.copy()
+
+    def test_ring_chain(self) -> None:
+        g, fixed, P = self._grid()
+        fixed[3, [2, 5]] = True  # two free particles between them, 3 rest lengths of ring
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        assert not contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)  # at rest: the chord is shorter
+        d = P[3, 5] - P[3, 2]
+        chain = rh[3, 2:5].sum()
+        P[3, 5] = P[3, 2] + d / np.linalg.norm(d) * 1.09 * chain
+        assert not contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
+        P[3, 5] = P[3, 2] + d / np.linalg.norm(d) * 1.11 * chain
+        assert contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
+
+    def test_ring_chain_across_the_seam(self) -> None:
+        g, fixed, P = self._grid()
+        fixed[2, [11, 1]] = True  # neighbours of column 0 across the wrap-around
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        d = P[2, 1] - P[2, 11]
+        P[2, 1] = P[2, 11] + d / np.linalg.norm(d) * 1.2 * (rh[2, 11] + rh[2, 0])
+        assert contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
+
+    def test_column_chain(self) -> None:
+        g, fixed, P = self._grid()
+        fixed[4, 3] = True  # rings 1-3 of column 3 free between the waistband and ring 4
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        assert not contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
+        P[4, 3] = P[0, 3] + 1.2 * (P[4, 3] - P[0, 3])
+        assert contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
+
+    def test_adjacent_contacts_are_not_a_free_chain(self) -> None:
+        g, fixed, P = self._grid()
+        fixed[:, 3] = True  # a whole column on the body ...
+        fixed[3, 2] = True
+        P[:, 3] += 2.0 * (P[3, 3] - P[3, 2])  # ... moved: edge (3, 2)-(3, 3) between two contacts at 3 x rest
+        assert not contacts_too_far(P, fixed, g.rest_vertical, g.rest_horizontal, MAX_STRETCH)
+        assert np.linalg.norm(P[3, 3] - P[3, 2]) > 2.9 * g.rest_horizontal[3, 2]
 
 
 class TestFreeEdgeStretch:

@@ -18,7 +18,11 @@ class TestDrapeParams:
     @pytest.mark.parametrize("kwargs, field", [({"threshold": 0.0}, "threshold"), ({"step_deg": -1}, "step_deg"),
                                                ({"max_stretch": 0.9}, "max_stretch"),
                                                ({"margin": 0.02}, "margin"), ({"up": (0, 0, 0)}, "up"),
-                                               ({"iterations": -1}, "iteration")])
+                                               ({"iterations": -1}, "iteration"),
+                                               ({"reconstrain_relaxation": 2.0}, "reconstrain_relaxation"),
+                                               ({"reconstrain_relaxation": 0.0}, "reconstrain_relaxation"),
+                                               ({"contact_slide": 1.5}, "contact_slide"),
+                                               ({"contact_slide": -0.1}, "contact_slide")])
     def test_rejects(self, kwargs, field) -> None:
         with pytest.raises(ValueError, match=field):
             DrapeParams(**kwargs)

@@ -64,7 +64,48 @@ class TestDrapeSkirt:
         assert r.lifted_columns > 0
 
 
+def _free_edge_ratios(r, skirt) -> np.ndarray:
+    """Length / rest of every edge of a draped skirt with at least one free end."""
+    v, h = edge_lengths(r.positions)
+    free = ~r.fixed
+    fv = free[1:] | free[:-1]
+    fh = free | np.roll(free, -1, axis=1)
+    return np.concatenate([(v / skirt.rest_vertical)[fv], (h / skirt.rest_horizontal)[fh]])
+
+
 class TestReconstrainInDrape:
+    def test_legs_apart_no_free_edge_beyond_threshold(self, skirt, legs_in_pose) -> None:
+        # the spread legs leave contacts farther apart than the free cloth between them allows:
+        # the contacts slide over the skin until every free edge meets the threshold
+        legs = legs_in_pose("legs_apart")
+        params = DrapeParams()
+        r = drape_skirt(skirt, legs.pelvis, legs.body, params)
+        assert r.stretch_before > 2.0
+        ratios = _free_edge_ratios(r, skirt)
+        assert ratios.size > 0 and ratios.max() <= params.max_stretch + 1e-9
+        assert r.max_stretch == pytest.approx(ratios.max())
+        assert legs.exact_sd(r.positions[1:]).min() >= -TOLERANCE
+
+    def test_slid_contacts_off_the_skin_are_free(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("legs_apart")
+        params = DrapeParams()
+        r = drape_skirt(skirt, legs.pelvis, legs.body, params, Wind(np.array([0, 1.0, 0]), 15.0))
+        contact = r.fixed.copy()
+        contact[0] = False
+        assert contact.any()
+        # every particle still marked fixed touches the legs (up to the collision body's error
+        # at the cap rims); free ones hang from a fixed particle above them
+        assert legs.exact_sd(r.positions[contact]).max() <= params.threshold + 2e-3
+        assert r.fixed.reshape(-1)[r.pivot.reshape(-1)].all()
+
+    def test_without_sliding_the_paper_leaves_the_contacts(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("legs_apart")
+        held = drape_skirt(skirt, legs.pelvis, legs.body, DrapeParams(contact_slide=0.0))
+        slid = drape_skirt(skirt, legs.pelvis, legs.body)
+        assert held.max_stretch > 1.5  # the paper's free-particles-only reconstraining: infeasible here
+        assert slid.max_stretch <= 1.1 + 1e-9
+        assert not (slid.fixed & ~held.fixed).any()  # sliding only releases contacts
+
     def test_wind_stretch_is_reconstrained_below_threshold(self, skirt, standing_yawed) -> None:
         legs = standing_yawed
         params = DrapeParams(max_stretch=1.1)
