@@ -2,16 +2,22 @@
 
 Rotations keep the distances along each column; the ring direction (column to column)
 stretches.  Every edge with at least one free end that is longer than ``max_stretch * rest`` is
-projected back towards its rest length (to ``target * rest``), moving only free particles (a
-fixed particle touches the skin and stays).  Edges are processed in disjoint colour groups (even
-/ odd / wrap-around ring edges, even / odd column edges), i.e. a vectorised Gauss-Seidel sweep,
-repeated until no free edge exceeds the threshold, ``max_iterations`` sweeps, or a stall.
-Column edges take part too so that pulling a ring together does not stretch the columns.
+projected back towards its rest length (to ``target * rest``, over-relaxed by ``relaxation``),
+moving only free particles (a fixed particle touches the skin and stays).  Edges are processed in
+disjoint colour groups (even / odd ring edges, even / odd column edges; an odd ring count adds
+the wrap-around edge as a group of its own), i.e. a vectorised Gauss-Seidel sweep, repeated
+until no free edge exceeds the threshold, ``max_iterations`` sweeps, or a stall.  Column edges
+take part too so that pulling a ring together does not stretch the columns.
+
+With a collider, every sweep moves a particle at most its known distance to the body plus
+``max_move`` and pushes the particles that may have entered it back out, so a pull across a limb
+ends against the limb instead of passing through it.
 
 Kinematic draping can leave fixed points too far apart for the free particles between them
 (e.g. taut columns from the waistband to different contacts on a spread leg): the constraints
-are then infeasible, the sweeps stall and the caller reports the remaining stretch
-(:func:`free_edge_stretch`).
+are then infeasible with the contacts held (:func:`contacts_too_far` detects the simple cases).
+``stall_weights`` then lets the contacts move too (they slide over the skin, kept out of it);
+otherwise the sweeps stall and the caller reports the remaining stretch (:func:`free_edge_stretch`).
 """
 
 from __future__ import annotations

@@ -8,11 +8,15 @@ Pipeline of :func:`drape_skirt`:
   3. kinematic draping, ``params.iterations`` iterations (:mod:`.drape`);
   4. optional wind (:mod:`.wind`);
   5. reconstraining of the free particles (:mod:`.constraints`, Fig. 8), kept out of the body;
+     not in the paper: when the free particles alone cannot meet the threshold (contacts
+     farther apart than the cloth between them, or the sweeps stall) the contacts slide over
+     the skin too (``params.contact_slide``), and a contact that slid off it is free again;
   6. a final push-out of every unpinned particle to ``params.margin`` outside the body.
 Kinematic draping has no bending stiffness: a flared skirt that touches nothing swings in to
 hang straight down (its rings compress; compression is allowed), and neighbouring columns
-resting on different parts of the body can be left further apart than reconstraining can
-repair (``DrapeResult.max_stretch`` reports it).
+resting on different parts of the body (or on both sides of a raised thigh, with ring edges
+through it) can be left further apart than reconstraining repairs within
+``params.reconstrain_iterations`` sweeps (``DrapeResult.max_stretch`` reports it).
 """
 
 from __future__ import annotations
