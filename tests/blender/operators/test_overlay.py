@@ -266,6 +266,32 @@ class TestRenderOverlays:
             bpy.ops.drapecap.render_overlays(objects="m")        # default '//overlays' in an unsaved file
 
 
+class TestMeshReader:
+    def test_a_mesh_cache_skirt_is_read_at_each_frame_in_world_metres(self, scene, tmp_path):
+        """The tracker writes the draped skirt as a Mesh Cache (.pc2): the overlay draws the cached shape."""
+        from drapecap.core.meshcache import PC2Writer
+        from drapecap.operators.overlay import mesh_reader
+
+        me = bpy.data.meshes.new("skirt")
+        me.from_pydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], [], [(0, 1, 2, 3)])
+        obj = bpy.data.objects.new("skirt", me)
+        obj.location = (0.5, -2.0, 1.0)
+        scene.collection.objects.link(obj)
+        local = {f: np.array([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], float) + [0.1 * f, 0.0, 0.2 * f]
+                 for f in (1, 2, 3)}
+        with PC2Writer(tmp_path / "skirt.pc2", 4, start_frame=1.0) as w:
+            for f in (1, 2, 3):
+                w.append(local[f])
+        mod = obj.modifiers.new("cache", "MESH_CACHE")
+        mod.cache_format, mod.filepath, mod.frame_start = "PC2", str(tmp_path / "skirt.pc2"), 1.0
+        mod.forward_axis, mod.up_axis = "POS_Y", "POS_Z"
+        meshes_at = mesh_reader(bpy.context, [obj], 0.5)
+        for f in (3, 1, 2):
+            (mesh,) = meshes_at(f)
+            np.testing.assert_allclose(mesh.vertices, local[f] + [0.5, -2.0, 1.0], atol=1e-6)
+            assert mesh.triangles.shape == (2, 3) and mesh.colour == (70, 160, 255)
+
+
 class TestResultsPanel:
     def test_has_both_overlay_buttons(self, scene):
         arm = bpy.data.objects.new("rig", bpy.data.armatures.new("rig"))
