@@ -1,8 +1,10 @@
 """Benchmark of kinematic cloth draping (core/cloth): structure build, draping, wind, reconstraining.
 
 A 20 x 48 skirt (960 particles) on a two-cylinder legs body (2004 vertices, 4000 triangles) in
-three poses; every figure is the mean over ``--runs`` runs (default 20) on this machine.  Also
-measures the collision body's accuracy against the exact signed distance of the solid cylinders.
+three poses, without and with a frontal wind; every time is the mean over ``--runs`` runs (default
+20) on this machine, with the process CPU time beside it.  Also reports how many reconstraining
+sweeps each case needs to meet the stretch threshold, and measures the collision body's accuracy
+against the exact signed distance of the solid cylinders.
 
 Run: ``.venv/bin/python bench/bench_cloth.py [--runs 20]``
 """
@@ -12,6 +14,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -39,34 +42,43 @@ def bench_draping(runs: int) -> None:
     skirt = skirt_from_measures(1.3, 1.9, 0.6, rings=20, columns=48)
     V0, F, _, _ = legs_body()
     sampler_ms, sampler = _mean_ms(lambda: SurfaceSampler(V0, F, 0.02), runs)
+    params = DrapeParams()
     print(f"skirt {skirt.shape[0]} x {skirt.shape[1]} = {skirt.local.shape[0] * skirt.local.shape[1]} particles; "
           f"body {V0.shape[0]} vertices, {F.shape[0]} triangles, {sampler.Ws.shape[0]} surface samples")
     print(f"once per body mesh: SurfaceSampler {sampler_ms:.2f} ms\n")
-    head = (f"{'pose':24s} {'wind':>9s} {'build':>7s} {'drape':>7s} {'wind':>7s} {'recon':>7s} {'total':>7s}"
-            f" {'build+total':>11s} {'cpu':>6s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s} {'min sd':>7s}")
+    head = (f"{'pose':24s} {'wind':>9s} {'build':>6s} {'drape':>6s} {'wind':>6s} {'recon':>6s} {'b+d+r':>6s}"
+            f" {'cpu':>6s} {'cpu min':>7s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s}"
+            f" {'to meet':>7s} {'min sd':>7s}")
     print(head + "\n" + "-" * len(head))
     for name, pose in POSES.items():
         V, F, _, axes = legs_body(**pose)
         build_ms, body = _mean_ms(lambda: CollisionBody.from_sampler(sampler, V), runs)
         for wind in (None, Wind(np.array([0.0, 1.0, 0.0]), 15.0)):
-            times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
-            r = drape_skirt(skirt, PELVIS, body, DrapeParams(), wind)
-            cpu = time.process_time()
+            times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0}
+            r = drape_skirt(skirt, PELVIS, body, params, wind)
+            cpu = []
             for _ in range(runs):
-                r = drape_skirt(skirt, PELVIS, body, DrapeParams(), wind)
+                c = time.process_time()
+                r = drape_skirt(skirt, PELVIS, body, params, wind)
+                cpu.append((time.process_time() - c) * 1e3)
                 for k in times:
                     times[k] += r.times[k] * 1e3 / runs
-            cpu_ms = (time.process_time() - cpu) * 1e3 / runs
             exact = np.minimum(*(capped_cylinder_sd(r.positions[1:].reshape(-1, 3), a[0], a[1], 0.08) for a in axes))
+            # sweeps reconstraining needs to meet the threshold here (at most 300)
+            long = drape_skirt(skirt, PELVIS, body, replace(params, reconstrain_iterations=300), wind)
+            meet = f"{long.reconstrain_sweeps}" if long.max_stretch <= params.max_stretch + 1e-9 else "never"
             label = "none" if wind is None else "front 15"
-            print(f"{name:24s} {label:>9s} {build_ms:7.2f} {times['drape']:7.2f} {times['wind']:7.2f} "
-                  f"{times['reconstrain']:7.2f} {times['total']:7.2f} {build_ms + times['total']:11.2f} {cpu_ms:6.2f} "
-                  f"{r.iterations:5d} {r.lifted_columns:6d} {r.stretch_before:6.2f} -> {r.max_stretch:4.2f} "
-                  f"{r.reconstrain_sweeps:6d} {exact.min() * 1e3:5.1f}mm")
-    print("\ntimes in ms (mean wall clock; cpu = process CPU time of drape_skirt, less affected by other"
-          " jobs); build = CollisionBody.from_sampler for the pose; stretch = largest free edge /"
-          " rest before -> after reconstraining (threshold 1.1); min sd = exact distance of the closest"
-          " unpinned particle to the solid legs")
+            print(f"{name:24s} {label:>9s} {build_ms:6.2f} {times['drape']:6.2f} {times['wind']:6.2f} "
+                  f"{times['reconstrain']:6.2f} {build_ms + times['drape'] + times['reconstrain']:6.2f} "
+                  f"{np.mean(cpu):6.2f} {np.min(cpu):7.2f} {r.iterations:5d} {r.lifted_columns:6d} "
+                  f"{r.stretch_before:6.2f} -> {r.max_stretch:4.2f} {r.reconstrain_sweeps:6d} {meet:>7s} "
+                  f"{exact.min() * 1e3:5.1f}mm")
+    print("\ntimes in ms, mean wall clock per stage; b+d+r = build + drape + reconstrain (the 20 ms target; wind"
+          " apart); cpu, cpu min = process CPU time of the whole drape_skirt call (wind included), mean and"
+          " fastest run (less affected by other jobs); build = CollisionBody.from_sampler for the pose;"
+          f" stretch = largest free edge / rest before -> after reconstraining (threshold {params.max_stretch},"
+          f" {params.reconstrain_iterations} sweeps at most); to meet = sweeps needed with a budget of 300;"
+          " min sd = exact distance of the closest unpinned particle to the solid legs")
 
 
 def _triangulate(faces: list[tuple[int, ...]]) -> np.ndarray:

@@ -48,7 +48,7 @@ class DrapeParams:
     lift_max_deg: float = 120.0
     query_bound: float = 0.08
     up: np.ndarray = field(default_factory=lambda: WORLD_UP.copy())
-    contact_slide: float = 0.3
+    contact_slide: float = 0.5
 
     def __post_init__(self) -> None:
         for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):

@@ -74,12 +74,14 @@ def _free_edge_ratios(r, skirt) -> np.ndarray:
 
 
 class TestReconstrainInDrape:
-    def test_legs_apart_no_free_edge_beyond_threshold(self, skirt, legs_in_pose) -> None:
+    @pytest.mark.parametrize("wind", [None, Wind(np.array([0, 1.0, 0]), 15.0)], ids=["still", "frontal wind"])
+    def test_legs_apart_no_free_edge_beyond_threshold(self, skirt, legs_in_pose, wind) -> None:
         # the spread legs leave contacts farther apart than the free cloth between them allows:
         # the contacts slide over the skin until every free edge meets the threshold
         legs = legs_in_pose("legs_apart")
         params = DrapeParams()
-        r = drape_skirt(skirt, legs.pelvis, legs.body, params)
+        r = drape_skirt(skirt, legs.pelvis, legs.body, params, wind)
+        assert r.reconstrain_sweeps <= params.reconstrain_iterations
         assert r.stretch_before > 2.0
         ratios = _free_edge_ratios(r, skirt)
         assert ratios.size > 0 and ratios.max() <= params.max_stretch + 1e-9
