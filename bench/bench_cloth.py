@@ -54,7 +54,7 @@ def bench_draping(runs: int) -> None:
         V, F, _, axes = legs_body(**pose)
         build_ms, body = _mean_ms(lambda: CollisionBody.from_sampler(sampler, V), runs)
         for wind in (None, Wind(np.array([0.0, 1.0, 0.0]), 15.0)):
-            times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0}
+            times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
             r = drape_skirt(skirt, PELVIS, body, params, wind)
             cpu = []
             for _ in range(runs):
@@ -69,12 +69,12 @@ def bench_draping(runs: int) -> None:
             meet = f"{long.reconstrain_sweeps}" if long.max_stretch <= params.max_stretch + 1e-9 else "never"
             label = "none" if wind is None else "front 15"
             print(f"{name:24s} {label:>9s} {build_ms:6.2f} {times['drape']:6.2f} {times['wind']:6.2f} "
-                  f"{times['reconstrain']:6.2f} {build_ms + times['drape'] + times['reconstrain']:6.2f} "
+                  f"{times['reconstrain']:6.2f} {build_ms + times['total'] - times['wind']:6.2f} "
                   f"{np.mean(cpu):6.2f} {np.min(cpu):7.2f} {r.iterations:5d} {r.lifted_columns:6d} "
                   f"{r.stretch_before:6.2f} -> {r.max_stretch:4.2f} {r.reconstrain_sweeps:6d} {meet:>7s} "
                   f"{exact.min() * 1e3:5.1f}mm")
-    print("\ntimes in ms, mean wall clock per stage; b+d+r = build + drape + reconstrain (the 20 ms target; wind"
-          " apart); cpu, cpu min = process CPU time of the whole drape_skirt call (wind included), mean and"
+    print("\ntimes in ms, mean wall clock per stage; b+d+r = build + the whole drape_skirt call except the wind"
+          " stage (drape, reconstrain and the result's diagnostics: the 20 ms target); cpu, cpu min = process CPU time of the whole drape_skirt call (wind included), mean and"
           " fastest run (less affected by other jobs); build = CollisionBody.from_sampler for the pose;"
           f" stretch = largest free edge / rest before -> after reconstraining (threshold {params.max_stretch},"
           f" {params.reconstrain_iterations} sweeps at most); to meet = sweeps needed with a budget of 300;"

@@ -62,7 +62,11 @@ class DrapeState:
 
 
 def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """(S, 3, 3) rotations about unit axes (S, 3) by angles (S,) radians (Rodrigues)."""
+    """(S, 3, 3) rotations about unit axes (S, 3) by angles (S,) radians (Rodrigues).
+
+    Same matrices as ``kinematics.twist.exp_so3(axis * angle)``, specialised to unit axes (no
+    normalisation, no small-angle series): this runs in every draping iteration.
+    """
     c, s = np.cos(angle), np.sin(angle)
     x, y, z = axis[:, 0] * s, axis[:, 1] * s, axis[:, 2] * s
     Rm = ((1.0 - c)[:, None, None] * axis[:, :, None]) * axis[:, None, :]

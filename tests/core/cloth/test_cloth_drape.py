@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drapecap.core.cloth.collision import CollisionBody
-from drapecap.core.cloth.drape import drape_grid, kinematic_step, start_state, swing_axes
+from drapecap.core.cloth.drape import _rotations, drape_grid, kinematic_step, start_state, swing_axes
 from drapecap.core.cloth.grid import edge_lengths
 from drapecap.core.cloth.params import DrapeParams
 from drapecap.core.cloth.primitives import capped_cylinder_sd, cylinder_mesh, plane_mesh
@@ -132,6 +132,20 @@ class TestFig6Joint:
         assert xs[0] > P[-1, 0, 0]  # moved back towards the vertical (+x)
         np.testing.assert_allclose(state.P[:, 0, :2], 0.0, atol=1e-12)  # hanging straight down
         assert not kinematic_step(state, Far(), params)  # at rest
+
+
+class TestRotations:
+    def test_quarter_turn_about_z_takes_x_to_y(self) -> None:
+        Rm = _rotations(np.array([[0.0, 0, 1]]), np.array([np.pi / 2]))
+        np.testing.assert_allclose(Rm[0] @ [1.0, 0, 0], [0, 1, 0], atol=1e-15)
+
+    def test_same_as_exp_so3(self) -> None:
+        rng = np.random.default_rng(7)
+        axis = rng.normal(size=(50, 3))
+        axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+        angle = rng.uniform(-np.pi, np.pi, 50)
+        angle[:3] = [0.0, 1e-9, np.deg2rad(2.0)]
+        np.testing.assert_allclose(_rotations(axis, angle), exp_so3(axis * angle[:, None]), atol=1e-14)
 
 
 class TestLowering:
