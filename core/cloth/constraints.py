@@ -151,9 +151,10 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             distance to the body (``distance``, updated as it moves), metres; default: the
             push-out depth bound minus ``margin``, so that no sweep carries a particle through the
             body's surface deeper than the push-out looks (a pull across a limb is stopped at it).
-        stall_weights: optional (R, C) weights that replace ``weights`` once the worst edge has
-            not shortened by 1 % over ``stall`` sweeps (the sweeps then go on within the same
-            budget); e.g. contacts allowed to slide.
+        stall_weights: optional (R, C) weights that replace ``weights`` once the worst edge or
+            the summed excess has not shrunk by 1 % over ``stall`` sweeps, or after half of
+            ``max_iterations`` (the sweeps then go on within the same budget); e.g. contacts
+            allowed to slide.
         relaxation: over-relaxation factor of each projection, in (0, 2) (1 = plain
             projection onto ``target``; above 1 an edge is pulled a little shorter, which
             compression allows, and the sweeps converge faster).
@@ -224,8 +225,10 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                     lower[check] = margin  # pushed ones sit at the margin, the others are farther
         history.append(excess)
         worsts.append(worst)
-        if w_stall is not None and (_stalled(worsts, stall) or _stalled(history, stall)):
-            # the worst edge or the summed excess no longer shrinks: switch to the stall weights
+        if w_stall is not None and (_stalled(worsts, stall) or _stalled(history, stall)
+                                    or sweeps >= max_iterations // 2):
+            # the worst edge or the summed excess no longer shrinks, or half the budget is spent:
+            # switch to the stall weights
             groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target,
                                       relaxation)
             w_stall, history, worsts = None, [], []
