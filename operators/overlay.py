@@ -62,16 +62,20 @@ def srgb_to_linear(rgb: tuple[int, int, int]) -> tuple[float, float, float]:
 
 
 def default_objects(scene: bpy.types.Scene) -> list[bpy.types.Object]:
-    """The Track panel's body and skirt, then every other mesh deformed by or parented to its armature."""
+    """The Track panel's body and skirt, then every other mesh deformed by or parented to its armature.
+
+    Without a body or armature picked (a file tracked from the command line): every mesh deformed by or
+    parented to any armature in the scene.
+    """
     settings = scene.drapecap
     out = [o for o in (settings.body, getattr(settings, "skirt", None)) if o is not None and o.type == "MESH"]
-    arm = settings.armature
-    if arm is not None:
-        for obj in sorted(scene.objects, key=lambda o: o.name):
-            if obj.type != "MESH" or obj in out:
-                continue
-            if obj.parent == arm or any(m.type == "ARMATURE" and m.object == arm for m in obj.modifiers):
-                out.append(obj)
+    arms = [settings.armature] if settings.armature is not None else (
+        [] if out else [o for o in scene.objects if o.type == "ARMATURE"])
+    for obj in sorted(scene.objects, key=lambda o: o.name):
+        if obj.type != "MESH" or obj in out:
+            continue
+        if obj.parent in arms or any(m.type == "ARMATURE" and m.object in arms for m in obj.modifiers):
+            out.append(obj)
     return out
 
 

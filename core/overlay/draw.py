@@ -1,10 +1,9 @@
 """Fast overlay: posed meshes projected with lens distortion, filled, tinted and outlined over one view.
 
-Each mesh's mask is the exact pixel-centre fill of its projected triangles (``core.silhouette``): a pixel
-belongs to the mesh when its centre lies inside the union of the mesh's distorted triangles. Where meshes
-overlap, the front one is found by painting every triangle of every mesh far-to-near (by mean depth) into
-a label image; the tint is then a flat alpha blend per mesh and the outline of each mesh's visible region
-is drawn opaque in its colour.
+A z-buffer over the projected triangles of all meshes (numpy, per pixel centre): a pixel shows mesh i when
+its centre lies inside (or on the edge of) one of mesh i's distorted triangles and that triangle is the
+nearest there; the model's mask is every pixel that shows a mesh. The tint is a flat alpha blend per mesh
+and the outline of each mesh's visible region is drawn opaque in its colour.
 """
 
 from __future__ import annotations
@@ -15,13 +14,9 @@ import cv2
 import numpy as np
 
 from ..camera import Camera
-from ..silhouette.rasterize import faces_in_front, fill_triangles, project_vertices
+from ..silhouette.rasterize import faces_in_front, project_vertices
 from .overlay_mesh import OverlayMesh
 from .refine import refine_for_distortion
-
-_SHIFT = 4
-_LIMIT = 1 << 20
-
 
 @dataclass
 class ViewOverlay:
@@ -49,51 +44,87 @@ def check_image(image: np.ndarray, camera: Camera, what: str = "footage") -> np.
 
 
 @dataclass
-class _Projected:
-    uv: np.ndarray        # (N, 2) distorted pixels
-    triangles: np.ndarray  # (M, 3) triangles in front of the camera
-    depth: np.ndarray     # (M,) mean depth of each, metres
+class ProjectedMesh:
+    """A mesh seen by one camera.
+
+    Attributes:
+        uv: (N, 2) distorted pixels of the (refined) vertices.
+        depth: (N,) their depths along the optical axis, metres.
+        triangles: (M, 3) the triangles in front of the camera.
+    """
+
+    uv: np.ndarray
+    depth: np.ndarray
+    triangles: np.ndarray
 
 
-def _project(mesh: OverlayMesh, camera: Camera, near: float, max_edge_px: float) -> _Projected:
+def project_mesh(mesh: OverlayMesh, camera: Camera, near: float = 0.01, max_edge_px: float = 16.0) -> ProjectedMesh:
+    """Refine ``mesh`` for the lens (``refine_for_distortion``), project it, drop triangles at depth <= near."""
     v, tri = refine_for_distortion(mesh.vertices, mesh.triangles, camera, max_edge_px=max_edge_px, near=near)
     uv, depth = project_vertices(v, camera)
-    tri = tri[faces_in_front(tri, depth, near)]
-    return _Projected(uv, tri, depth[tri].mean(axis=1) if len(tri) else np.zeros(0))
+    return ProjectedMesh(uv, depth, tri[faces_in_front(tri, depth, near)])
 
 
-def paint_front_labels(projected: list[_Projected], size: tuple[int, int]) -> np.ndarray:
-    """(H, W) uint8 label of the nearest mesh (i + 1) per pixel, painting all triangles far to near."""
+def _candidates(tri: np.ndarray, size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Pixel centres in the bounding boxes of (M, 3, 2) triangles: (K,) triangle index, (K,) u, (K,) v."""
     w, h = size
-    labels = np.zeros((h, w), np.uint8)
+    lo = np.maximum(np.ceil(tri.min(axis=1)), 0).astype(np.int64)
+    hi = np.minimum(np.floor(tri.max(axis=1)), [w - 1, h - 1]).astype(np.int64)
+    nx, ny = hi[:, 0] - lo[:, 0] + 1, hi[:, 1] - lo[:, 1] + 1
+    count = np.where((nx > 0) & (ny > 0), nx * ny, 0)
+    idx = np.repeat(np.arange(len(tri)), count)
+    offset = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    return idx, lo[idx, 0] + offset % nx[idx], lo[idx, 1] + offset // nx[idx]
+
+
+def front_labels(projected: list[ProjectedMesh], size: tuple[int, int], chunk: int = 1 << 21) -> np.ndarray:
+    """(H, W) uint8 label (i + 1) of the mesh nearest to the camera at each pixel centre, 0 where none.
+
+    A z-buffer over every triangle of every mesh: pixel centres inside a projected triangle (edges
+    included) take its depth interpolated as 1 / z (linear in the image for a pinhole), the nearest wins.
+    Triangles are processed in chunks of at most ``chunk`` candidate pixels.
+    """
+    w, h = size
     if len(projected) > 255:
         raise ValueError(f"at most 255 meshes per overlay, got {len(projected)}")
-    tris = [p.uv[p.triangles] for p in projected]
-    if not sum(len(t) for t in tris):
-        return labels
-    tri = np.concatenate(tris)
-    depth = np.concatenate([p.depth for p in projected])
-    label = np.concatenate([np.full(len(t), i + 1, np.uint8) for i, t in enumerate(tris)])
-    lo, hi = tri.min(axis=1), tri.max(axis=1)
-    on = (hi[:, 0] >= -0.5) & (lo[:, 0] <= w - 0.5) & (hi[:, 1] >= -0.5) & (lo[:, 1] <= h - 0.5)
-    order = np.nonzero(on)[0][np.argsort(-depth[on], kind="stable")]
-    pts = np.round(np.clip(tri[order], -_LIMIT, _LIMIT) * (1 << _SHIFT)).astype(np.int32)
-    for p, lab in zip(pts, label[order]):
-        cv2.fillConvexPoly(labels, p, int(lab), cv2.LINE_8, _SHIFT)
-    return labels
-
-
-def resolve_labels(painted: np.ndarray, masks: list[np.ndarray]) -> np.ndarray:
-    """Front labels restricted to the exact masks: a pixel keeps its painted label only if that mesh's mask
-    covers it (cv2's fill reaches half a pixel further), otherwise it takes the first mesh covering it."""
-    if not masks:
-        return np.zeros_like(painted)
-    stack = np.stack(masks)                                     # (n, H, W)
-    union = stack.any(axis=0)
-    idx = np.clip(painted.astype(np.int64) - 1, 0, len(masks) - 1)
-    ok = (painted > 0) & np.take_along_axis(stack, idx[None], axis=0)[0]
-    fallback = (np.argmax(stack, axis=0) + 1).astype(np.uint8)
-    return np.where(ok, painted, np.where(union, fallback, 0)).astype(np.uint8)
+    labels = np.zeros(h * w, np.uint8)
+    nearest = np.zeros(h * w)                                     # 1 / depth of the nearest hit, 0 = none
+    tri = np.concatenate([p.uv[p.triangles] for p in projected] + [np.zeros((0, 3, 2))])
+    inv = np.concatenate([1.0 / p.depth[p.triangles] for p in projected] + [np.zeros((0, 3))])
+    lab = np.concatenate([np.full(len(p.triangles), i + 1, np.uint8) for i, p in enumerate(projected)]
+                         + [np.zeros(0, np.uint8)])
+    with np.errstate(invalid="ignore"):
+        keep = np.isfinite(tri).all(axis=(1, 2))
+    tri, inv, lab = tri[keep], inv[keep], lab[keep]
+    area = ((tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])
+            - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1]))
+    nonzero = np.abs(area) > 1e-12
+    tri, inv, lab, area = tri[nonzero], inv[nonzero], lab[nonzero], area[nonzero]
+    boxes = np.prod(np.maximum(np.floor(tri.max(axis=1)) - np.ceil(tri.min(axis=1)) + 1, 0), axis=1)
+    total = np.cumsum(boxes)
+    start = 0
+    while start < len(tri):
+        done = total[start - 1] if start else 0.0
+        stop = max(start + 1, int(np.searchsorted(total, done + chunk, side="right")))
+        t = slice(start, stop)
+        start = stop
+        tt = tri[t]
+        k, u, v = _candidates(tt, size)
+        if not len(k):
+            continue
+        corners = tt[k]                                           # (K, 3, 2)
+        du, dv = corners[:, :, 0] - u[:, None], corners[:, :, 1] - v[:, None]
+        # signed areas (corner j+1, corner j+2, pixel) / triangle area = barycentric weight of corner j
+        bary = (du[:, [1, 2, 0]] * dv[:, [2, 0, 1]] - du[:, [2, 0, 1]] * dv[:, [1, 2, 0]]) / area[t][k, None]
+        inside = np.all(bary >= -1e-12, axis=1)
+        k, pix = k[inside], (v * w + u)[inside]
+        iz = np.einsum("ij,ij->i", bary[inside], inv[t][k])
+        best = nearest.copy()
+        np.maximum.at(best, pix, iz)
+        win = (iz == best[pix]) & (iz > nearest[pix])
+        nearest = best
+        labels[pix[win]] = lab[t][k[win]]
+    return labels.reshape(h, w)
 
 
 def tint(image: np.ndarray, labels: np.ndarray, meshes: list[OverlayMesh], outline: bool = True) -> np.ndarray:
@@ -121,8 +152,6 @@ def draw_overlay(image: np.ndarray, camera: Camera, meshes: list[OverlayMesh], o
     with a vertex at depth <= ``near`` metres are dropped.
     """
     img = check_image(image, camera)
-    projected = [_project(m, camera, near, max_edge_px) for m in meshes]
-    masks = [fill_triangles(p.uv, p.triangles, camera.size) for p in projected]
-    labels = resolve_labels(paint_front_labels(projected, camera.size), masks)
+    labels = front_labels([project_mesh(m, camera, near, max_edge_px) for m in meshes], camera.size)
     mask = labels > 0
     return ViewOverlay(image=tint(img, labels, meshes, outline), mask=mask, labels=labels)

@@ -161,13 +161,13 @@ class TestRenderOverlays:
         assert error["FAST"].mean() < 0.6 * error["pinhole"].mean()    # measured 0.50
         assert error["RENDER"].mean() < 0.75 * error["pinhole"].mean()  # measured 0.64
 
-    @pytest.mark.parametrize("dist, max_shift", [((), 0.1), ((-0.25, 0.06, 0.0, 0.0), 0.2)])
+    @pytest.mark.parametrize("dist, max_shift", [((), 0.02), ((-0.25, 0.06, 0.0, 0.0), 0.1)])
     def test_render_and_fast_paths_agree_on_a_triangle(self, scene, dist, max_shift):
         """A single triangle rendered by Workbench lands on the pixels the fast path (pinned to
         Camera.project in tests/core/overlay) fills: they differ only on the outline, and the centroids agree
-        to a fraction of the half pixel a convention error would cost. Measured shifts: (0.036, 0.073) px
-        pinhole (Workbench's own rasterisation), (0.131, 0.042) px with the lens (bilinear remap of the
-        render's edge pixels)."""
+        to a fraction of the half pixel a convention error would cost. Measured: pinhole 1 differing pixel
+        of 17442, shift (0.004, 0.005) px; with the lens 44 of 16542, shift (0.058, 0.003) px (the bilinear
+        remap of the render's aliased edge pixels)."""
         from drapecap.operators.overlay import WorkbenchDrawer
         from drapecap.operators.scene_cameras import create_camera_object
 
@@ -227,8 +227,11 @@ class TestRenderOverlays:
         path, _ = take
         m = open_truth(path)
         s = bpy.context.scene.drapecap
+        assert [o.name for o in default_objects(bpy.context.scene)] == [m.body, m.skirt]   # nothing picked
         s.armature, s.body = bpy.data.objects[m.armature], bpy.data.objects[m.body]
         assert [o.name for o in default_objects(bpy.context.scene)] == [m.body, m.skirt]
+        s.armature = None
+        assert [o.name for o in default_objects(bpy.context.scene)] == [m.body]              # the body only
 
     @pytest.mark.parametrize("kwargs, message", [
         (dict(objects="nobody"), "object 'nobody' does not exist"),

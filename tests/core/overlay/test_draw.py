@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.core.overlay.draw import check_image, draw_overlay, paint_front_labels, resolve_labels
+from drapecap.core.overlay.draw import check_image, draw_overlay, front_labels, project_mesh
 from drapecap.core.overlay.lens import pixel_grid
 from drapecap.core.overlay.overlay_mesh import OverlayMesh
 
@@ -97,14 +97,25 @@ class TestCheckImage:
             check_image(footage().astype(np.float32), camera)
 
 
-class TestPaintFrontLabels:
+class TestFrontLabels:
     def test_empty_input_gives_no_labels(self, camera):
-        assert not paint_front_labels([], camera.size).any()
+        assert not front_labels([], camera.size).any()
 
+    def test_covers_the_pixel_centres_of_the_triangle(self, camera):
+        labels = front_labels([project_mesh(triangle_mesh(), camera)], camera.size)
+        expected = inside_triangle(pixel_grid(SIZE), TRIANGLE_UV).reshape(SIZE[1], SIZE[0])
+        assert np.array_equal(labels == 1, expected) and labels.max() == 1
 
-class TestResolveLabels:
-    def test_painted_label_outside_its_mask_falls_back(self):
-        painted = np.array([[1, 2, 2, 0]], np.uint8)
-        m1 = np.array([[True, True, False, False]])
-        m2 = np.array([[False, False, True, False]])
-        assert resolve_labels(painted, [m1, m2]).tolist() == [[1, 1, 2, 0]]
+    @pytest.mark.parametrize("chunk", [1 << 21, 7])
+    def test_crossing_surfaces_split_where_their_depths_cross(self, camera, chunk):
+        """A plane at 2 m and a plane tilted from 1.5 m (left) to 2.5 m (right): no triangle order can draw
+        this. 1/z is linear in u on the tilted plane, so the depths cross at u = 20.5 + 0.625 * 60.4 = 58.25."""
+        flat = square_mesh(10.5, 20.5, 90.5, 60.5, 2.0, "flat")
+        uv = np.array([[20.5, 30.5], [80.9, 30.5], [80.9, 50.5], [20.5, 50.5]])
+        depth = np.array([1.5, 2.5, 2.5, 1.5])
+        tilted = OverlayMesh("tilted", np.column_stack([(uv - [50.0, 40.0]) / 100.0 * depth[:, None], depth]),
+                             np.array([[0, 1, 2], [0, 2, 3]]))
+        labels = front_labels([project_mesh(m, camera) for m in (flat, tilted)], camera.size, chunk=chunk)
+        rows = labels[31:51]
+        assert np.all(rows[:, 21:59] == 2) and np.all(rows[:, 59:81] == 1) and np.all(rows[:, 11:21] == 1)
+        assert np.all(labels[21:31, 11:91] == 1) and labels[10, 50] == 0
