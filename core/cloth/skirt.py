@@ -100,12 +100,19 @@ def lift_columns(state: DrapeState, outward: np.ndarray, collider: Collider,
     pivot = state.P[0]
     for _ in range(int(np.ceil(params.lift_max_deg / params.lift_step_deg))):
         cols = np.nonzero(need)[0]
-        rel = state.P[1:, cols] - pivot[cols][None]
-        state.P[1:, cols] = pivot[cols][None] + np.einsum("cij,rcj->rci", Rm[cols], rel)
-        sd = collider.signed_distance(state.P[1:, cols].reshape(-1, 3), upper_bound=_START_BOUND)
-        state.sd[1:, cols] = sd.reshape(R - 1, -1)
-        state.exact[1:, cols] = (sd < _START_BOUND).reshape(R - 1, -1)
-        need[cols] = (state.sd[1:, cols] < params.threshold).any(axis=0)
+        old = state.P[1:, cols]
+        new = pivot[cols][None] + np.einsum("cij,rcj->rci", Rm[cols], old - pivot[cols][None])
+        # query only the particles that may have come within the threshold (lower bounds for the others)
+        sd = state.sd[1:, cols] - np.sqrt(np.einsum("rck,rck->rc", new - old, new - old))
+        near = sd < params.threshold
+        exact = np.zeros(sd.shape, dtype=bool)
+        if near.any():
+            sd[near] = collider.signed_distance(new[near], upper_bound=_START_BOUND)
+            exact[near] = sd[near] < _START_BOUND
+        state.P[1:, cols] = new
+        state.sd[1:, cols] = sd
+        state.exact[1:, cols] = exact
+        need[cols] = (sd < params.threshold).any(axis=0)
         if not need.any():
             break
     state.fixed = state.pinned | (state.sd < params.threshold)
