@@ -101,13 +101,15 @@ def _armature_modifier(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Objec
     return m
 
 
-def read_skinned_mesh(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Object) -> SkinnedMesh:
+def read_skinned_mesh(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Object,
+                      max_vertices: int | None = None) -> SkinnedMesh:
     """Rest-pose world vertices, triangles and vertex-group weights of a mesh skinned to ``armature_obj``.
 
     The mesh is evaluated with the armature in its rest position (other modifiers and shape keys
-    included), then the armature's pose position is restored. Raises RigError naming the mesh
-    when it is not a mesh, has no Armature modifier for that armature, no vertex groups, or
-    modifiers that change its vertex count.
+    included), then the armature's pose position is restored. With ``max_vertices``, a denser mesh is
+    simplified for the tracker by Blender's own Decimate modifier (collapse; vertex-group weights are
+    interpolated), added for the evaluation only. Raises RigError naming the mesh when it is not a mesh,
+    has no Armature modifier for that armature, no vertex groups, or modifiers that change its vertex count.
     """
     _check_armature(armature_obj)
     if mesh_obj is None or mesh_obj.type != "MESH":
@@ -117,32 +119,43 @@ def read_skinned_mesh(mesh_obj: bpy.types.Object, armature_obj: bpy.types.Object
         raise RigError(f"mesh '{mesh_obj.name}' has no vertex groups; is it skinned to armature '{armature_obj.name}'?")
     data = armature_obj.data
     saved = data.pose_position
+    n_own = len(mesh_obj.data.vertices)
+    decimate = None
     try:
         data.pose_position = "REST"
+        if max_vertices and n_own > max_vertices:
+            decimate = mesh_obj.modifiers.new("DrapeCap simplify (temporary)", "DECIMATE")
+            decimate.decimate_type = "COLLAPSE"
+            decimate.ratio = max_vertices / n_own
+            decimate.use_collapse_triangulate = True
+            mesh_obj.modifiers.move(len(mesh_obj.modifiers) - 1, 0)
         ev = _evaluated(mesh_obj)
         me = ev.to_mesh()
         try:
             n = len(me.vertices)
-            if n != len(mesh_obj.data.vertices):
+            if decimate is None and n != n_own:
                 raise RigError(f"mesh '{mesh_obj.name}': its modifiers change the vertex count "
-                               f"({len(mesh_obj.data.vertices)} -> {n}); apply them or move them after the Armature one")
+                               f"({n_own} -> {n}); apply them or move them after the Armature one")
             co = np.empty(n * 3, dtype=np.float64)
             me.vertices.foreach_get("co", co)
             me.calc_loop_triangles()
             tri = np.empty(len(me.loop_triangles) * 3, dtype=np.int64)
             me.loop_triangles.foreach_get("vertices", tri)
             M = _np(ev.matrix_world)
+            names = tuple(g.name for g in mesh_obj.vertex_groups)
+            W = np.zeros((n, len(names)))
+            for i, v in enumerate(me.vertices):
+                for g in v.groups:
+                    if g.group < len(names):
+                        W[i, g.group] = g.weight
         finally:
             ev.to_mesh_clear()
     finally:
+        if decimate is not None:
+            mesh_obj.modifiers.remove(decimate)
         data.pose_position = saved
         bpy.context.evaluated_depsgraph_get()
     V = co.reshape(-1, 3) @ M[:3, :3].T + M[:3, 3]
-    names = tuple(g.name for g in mesh_obj.vertex_groups)
-    W = np.zeros((n, len(names)))
-    for i, v in enumerate(mesh_obj.data.vertices):
-        for g in v.groups:
-            W[i, g.group] = g.weight
     return SkinnedMesh(mesh_obj.name, V, tri.reshape(-1, 3), names, W)
 
 

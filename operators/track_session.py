@@ -77,10 +77,11 @@ def _skirt_model(name: str, arm: bpy.types.Object, subject: SubjectChain, skin, 
 
 
 def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, frame_start: int, frame_end: int,
-                  bone_map_path: str = "", skirt_name: str = "") -> TrackSession:
+                  bone_map_path: str = "", skirt_name: str = "", max_body_vertices: int = 0) -> TrackSession:
     """Validate the scene for tracking and convert it; raises UserError naming what is wrong.
 
     ``skirt_name``: the skirt mesh to drape in the fit (paper §4); empty to track without the cloth model.
+    ``max_body_vertices``: a denser body mesh is simplified to about this many vertices for tracking (0: as is).
     """
     arm = bpy.data.objects.get(armature_name)
     if arm is None or arm.type != "ARMATURE":
@@ -99,7 +100,7 @@ def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, fr
     try:
         bone_map = load_bone_map(bpy.path.abspath(bone_map_path)) if bone_map_path else None
         subject = build_subject_chain(read_armature(arm), bone_map=bone_map)
-        mesh = read_skinned_mesh(body, arm)
+        mesh = read_skinned_mesh(body, arm, max_vertices=max_body_vertices or None)
         skin = subject_skin(subject, mesh)
         check_writable(arm, written_bones(subject))
         skirt = _skirt_model(skirt_name, arm, subject, skin, mesh) if skirt_name else None

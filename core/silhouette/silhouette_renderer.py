@@ -67,6 +67,17 @@ class SilhouetteRenderer:
 
     def render(self, vertices: np.ndarray, camera: Camera) -> ModelSilhouette:
         """Silhouette of the mesh posed at (N, 3) world ``vertices`` (metres) in ``camera``."""
+        v, uv, depth, kept, front, mask = self._fill(vertices, camera)
+        contours = mask_contours(mask)
+        candidates = contour_generator_edges(self.topology, front, kept)
+        rim = select_rim(v, uv, candidates, self.topology, contours, self.rim_tolerance)
+        return ModelSilhouette(mask, contours, rim, uv, depth)
+
+    def render_mask(self, vertices: np.ndarray, camera: Camera) -> np.ndarray:
+        """(H, W) bool projected mesh only (no contours or rim): what :meth:`render` gives as ``mask``."""
+        return self._fill(vertices, camera)[-1]
+
+    def _fill(self, vertices: np.ndarray, camera: Camera):
         v = validate_vertices(vertices, self.name)
         topo = self.topology
         if v.shape[0] != topo.n_vertices:
@@ -77,11 +88,7 @@ class SilhouetteRenderer:
         drawn = kept
         if self.cull_backfaces:
             drawn = kept & (front if self.double_sided is None else front | self.double_sided)
-        mask = fill_triangles(uv, topo.faces[drawn], camera.size)
-        contours = mask_contours(mask)
-        candidates = contour_generator_edges(topo, front, kept)
-        rim = select_rim(v, uv, candidates, topo, contours, self.rim_tolerance)
-        return ModelSilhouette(mask, contours, rim, uv, depth)
+        return v, uv, depth, kept, front, fill_triangles(uv, topo.faces[drawn], camera.size)
 
 
 def render_silhouette(vertices: np.ndarray, faces: np.ndarray, camera: Camera, **kwargs) -> ModelSilhouette:

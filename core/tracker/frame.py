@@ -81,7 +81,7 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
             if target is None:
                 continue
             with timer("silhouette"):
-                rim = model.renderer.render(posed.vertices, cam).rim
+                rim = model.silhouette(posed, cam).rim
                 rim_idx, rim_uv = rim.vertex_ids, rim.uv
             if rim_idx.size == 0:
                 continue
@@ -128,7 +128,7 @@ def silhouette_ious(model: BodyModel, cameras: Sequence[Camera], targets: Sequen
         out = np.full(len(cameras), np.nan)
         for ci, (cam, target) in enumerate(zip(cameras, targets)):
             if target is not None:
-                out[ci] = mask_iou(model.renderer.render(posed.vertices, cam).mask, target.mask)
+                out[ci] = mask_iou(model.mask(posed, cam), target.mask)
     return out
 
 
@@ -142,7 +142,7 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
                 timer: StageTimer) -> list[views.ViewTarget | None]:
     """Segment every camera's image with the posed model (legs and skirt) projected as the shape prior."""
     with timer("silhouette"):
-        priors = [model.renderer.render(posed.vertices, cam).mask for cam in cameras]
+        priors = [model.mask(posed, cam) for cam in cameras]
     targets: list[views.ViewTarget | None] = []
     with timer("segment"):
         for ci, image in enumerate(images):
@@ -170,12 +170,14 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     iterations = 0
     targets: list[views.ViewTarget | None] = []
     ious = np.full(len(cameras), np.nan)
-    for _ in range(max(1, settings.outer_iterations)):
+    outer = max(1, settings.outer_iterations)
+    for k in range(outer):
         targets = segment_all(model, cameras, images, plates, posed, settings, timer)
         posed, it = fit_to_targets(model, cameras, targets, posed.x, prior, settings, timer, posed.cloth)
         iterations += it
         ious = silhouette_ious(model, cameras, targets, posed, timer)
-        if model.skirt is not None and settings.wind_search_rounds > 0:
+        # the wind is searched with the pose fixed, then the next alternation fits the pose with it
+        if model.skirt is not None and settings.wind_search_rounds > 0 and (k < outer - 1 or outer == 1):
             posed, ious = estimate_wind(model, cameras, targets, posed, ious, settings, timer)
     error = silhouette_error(ious)
     tried = 0
@@ -208,7 +210,7 @@ def estimate_wind(model: BodyModel, cameras, targets, posed: PosedModel, ious: n
         candidates = [(heading + turn, force), (heading - turn, force), (heading, force + step),
                       (heading, max(0.0, force - step))]
         if force == 0.0:  # no wind yet: every direction is a neighbour
-            candidates = [(h, step) for h in np.arange(0.0, 360.0, settings.wind_turn_deg)]
+            candidates = [(h, step) for h in np.arange(0.0, 360.0, max(settings.wind_turn_deg, 1.0))]
         for h, f in candidates:
             key = (round(h % 360.0, 3), round(f, 3))
             if key in tried:

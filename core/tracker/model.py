@@ -9,7 +9,8 @@ import numpy as np
 from ..cloth.mesh_distance import orient_outward
 from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.skinning import Skin
-from ..silhouette import SilhouetteRenderer
+from ..camera import Camera
+from ..silhouette import ModelSilhouette, SilhouetteRenderer
 from .skirt_model import ClothState, DrapedSkirt, SkirtModel
 
 
@@ -30,6 +31,8 @@ class PosedModel:
     vertices: np.ndarray
     skin: Skin
     skirt: DrapedSkirt | None = None
+    silhouettes: dict = field(default_factory=dict, repr=False)  # camera name -> ModelSilhouette
+    masks: dict = field(default_factory=dict, repr=False)  # camera name -> (H, W) bool, when only masks were needed
 
     @property
     def cloth(self) -> ClothState | None:
@@ -97,6 +100,24 @@ class BodyModel:
             out = PosedModel(x.copy(), fk, np.concatenate([V, draped.points]),
                              Skin.concatenate([self.skin, draped.skin], name=self.skin.name), draped)
         self._last = (key, cloth, out)
+        return out
+
+    def silhouette(self, posed: PosedModel, camera: Camera) -> ModelSilhouette:
+        """The posed model's mask and rim in ``camera`` (rendered once per pose and camera)."""
+        out = posed.silhouettes.get(camera.name)
+        if out is None or out.mask.shape != (camera.size[1], camera.size[0]):
+            out = posed.silhouettes[camera.name] = self.renderer.render(posed.vertices, camera)
+        return out
+
+    def mask(self, posed: PosedModel, camera: Camera) -> np.ndarray:
+        """The posed model's (H, W) bool mask in ``camera`` (from its silhouette when rendered already)."""
+        shape = (camera.size[1], camera.size[0])
+        sil = posed.silhouettes.get(camera.name)
+        if sil is not None and sil.mask.shape == shape:
+            return sil.mask
+        out = posed.masks.get(camera.name)
+        if out is None or out.shape != shape:
+            out = posed.masks[camera.name] = self.renderer.render_mask(posed.vertices, camera)
         return out
 
     def rest_centroid(self) -> np.ndarray:

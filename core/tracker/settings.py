@@ -37,7 +37,8 @@ class TrackerSettings:
         sample_spread_deg, sample_spread_m: spreads of those samples.
         headings: initial headings tried on the first frame, degrees.
         initial_stride_deg: hip flexion of the strides (one leg forward, the other back) tried at every heading.
-        search_scale: image scale of the first frame's search (the best few are refined at full size).
+        search_height_px: the first frame's search runs on images downscaled to about this height (never
+            upscaled); the best few guesses are refined at full size.
         initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
             start poses at the two best headings.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
@@ -70,7 +71,7 @@ class TrackerSettings:
     sample_spread_m: float = 0.03
     headings: tuple[float, ...] = tuple(range(0, 360, 30))
     initial_stride_deg: float = 20.0
-    search_scale: float = 0.5
+    search_height_px: int = 240
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
     skirt_weight: float = 1.0

@@ -50,7 +50,7 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
     the better one first. A subject standing straight looks much the same from behind (only the feet and
     the knees' bending direction tell), so the tracker keeps both until the first frame is fitted.
 
-    The search runs on images downscaled by ``settings.search_scale``: the rest pose placed at the
+    The search runs on images downscaled to about ``settings.search_height_px`` rows: the rest pose placed at the
     silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
     the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
     flexions; the best few are refined at full resolution.
@@ -64,7 +64,8 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
     centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
     targets = [initial_target(img, m, plates[i] if plates is not None else None, settings)
                for i, (img, m) in enumerate(zip(images, masks))]
-    small_cams, small_targets = _downscaled(cameras, targets, settings.search_scale)
+    scale = min(1.0, settings.search_height_px / max(c.size[1] for c in cameras))
+    small_cams, small_targets = _downscaled(cameras, targets, scale)
     coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
 
     def solve(x, s=settings, cams=cameras, tg=targets):
