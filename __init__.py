@@ -16,6 +16,7 @@ _MODULES = (
     "operators.results",
     "operators.retarget",
     "operators.export_fbx",
+    "operators.report",
     "addon.cli_command",
     "addon.panels",
 )

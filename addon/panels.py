@@ -114,6 +114,9 @@ class DRAPECAP_PT_results(_DrapeCapPanel, bpy.types.Panel):
         box.operator("drapecap.export_bvh", icon="EXPORT").armature = arm.name
         op = box.operator("drapecap.export_angles_csv", icon="EXPORT")
         op.armature, op.bone_map = arm.name, settings.bone_map
+        box.operator("drapecap.export_fbx", icon="EXPORT").armature = arm.name
+        op = box.operator("drapecap.export_report", icon="GRAPH")
+        op.armature, op.bone_map = arm.name, settings.bone_map
         box = layout.box()
         box.label(text="Retarget onto another rig")
         retarget = context.scene.drapecap_retarget
