@@ -30,20 +30,24 @@ from .grid import edge_lengths
 _PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into the body
 
 
+def _column_order(C: int) -> np.ndarray:
+    """(C,) order in which reconstraining stores the columns: even ones, then odd ones, so that
+    every colour group of ring edges is a pair of plain column ranges (fast, contiguous)."""
+    return np.r_[0:C:2, 1:C:2]
+
+
 def _edge_groups(R: int, C: int) -> list[tuple[tuple, tuple, str, tuple]]:
-    """Colour groups of grid edges as index pairs into (R, C, ...) arrays; no particle is in two
-    edges of a group.  Each item: (index of end a, index of end b, 'h' or 'v', index of the rest).
-    End a is always a slice (a view); end b is a slice too except for the odd ring edges of an
-    even ring, which include the wrap-around edge (C-1, 0) and index end b by a column list."""
+    """Colour groups of grid edges as slice pairs into (R, C, ...) arrays in :func:`_column_order`;
+    no particle is in two edges of a group.  Each item: (index of end a, index of end b, 'h' or
+    'v', index of the rest length in the same order)."""
     full = slice(None)
-    last = C - C % 2  # even pairs (0, 1), (2, 3), ... below this column
-    groups = [((full, slice(0, last, 2)), (full, slice(1, last, 2)), "h", (full, slice(0, last, 2)))]
-    if C % 2 == 0:  # odd pairs (1, 2), ..., (C-1, 0): disjoint from each other
-        groups.append(((full, slice(1, C, 2)), (full, np.r_[2:C:2, 0]), "h", (full, slice(1, C, 2))))
-    else:
-        groups += [((full, slice(1, C - 1, 2)), (full, slice(2, C, 2)), "h", (full, slice(1, C - 1, 2))),
-                   ((full, slice(C - 1, C)), (full, slice(0, 1)), "h", (full, slice(C - 1, C)))]  # wrap
-    return groups + [
+    n_even, n_odd = (C + 1) // 2, C // 2
+    wrap = int(np.argsort(_column_order(C))[C - 1])  # where column C-1 is stored
+    return [
+        # ring edges (2m, 2m+1) and (2m+1, 2m+2); the wrap-around edge (C-1, 0) on its own
+        ((full, slice(0, n_odd)), (full, slice(n_even, n_even + n_odd)), "h", (full, slice(0, n_odd))),
+        ((full, slice(n_even, 2 * n_even - 1)), (full, slice(1, n_even)), "h", (full, slice(n_even, 2 * n_even - 1))),
+        ((full, slice(wrap, wrap + 1)), (full, slice(0, 1)), "h", (full, slice(wrap, wrap + 1))),
         ((slice(0, R - 1, 2),), (slice(1, R, 2),), "v", (slice(0, R - 1, 2),)),
         ((slice(1, R - 1, 2),), (slice(2, R, 2),), "v", (slice(1, R - 1, 2),)),
     ]
@@ -103,7 +107,7 @@ def _check_weights(weights: np.ndarray, shape: tuple[int, int], label: str) -> n
 
 def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
                      max_stretch: float, target: float, relaxation: float) -> list[tuple]:
-    """Per colour group: end indices, whether end b is a copy (column list), squared threshold
+    """Per colour group (all arrays in :func:`_column_order`): end indices, squared threshold
     (inf where neither end moves), relaxation x target length, 1 / rest, and the two ends'
     shares of a correction."""
     groups = []
@@ -113,7 +117,7 @@ def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, r
         wsum = wa + wb
         movable = wsum > 0
         share = np.where(movable, wsum, 1.0)
-        groups.append((ia, ib, not isinstance(ib[-1], slice), np.where(movable, (max_stretch * rest) ** 2, np.inf),
+        groups.append((ia, ib, np.where(movable, (max_stretch * rest) ** 2, np.inf),
                        relaxation * target * rest, 1.0 / rest, (wa / share)[..., None], (wb / share)[..., None]))
     return groups
 
@@ -169,15 +173,18 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         target = 1.0 + 0.5 * (max_stretch - 1.0)
     if not 1.0 <= target <= max_stretch:
         raise ValueError(f"reconstrain: target {target} must lie in [1, max_stretch={max_stretch}]")
-    X = np.array(P, dtype=np.float64)
-    w = _check_weights(weights, (R, C), "weights")
-    w_stall = None if stall_weights is None else _check_weights(stall_weights, (R, C), "stall_weights")
+    order = _column_order(C)  # the sweeps run on the columns reordered, see _edge_groups
+    X = np.array(P, dtype=np.float64)[:, order]
+    w = _check_weights(weights, (R, C), "weights")[:, order]
+    w_stall = None if stall_weights is None else _check_weights(stall_weights, (R, C), "stall_weights")[:, order]
+    rest_vertical, rest_horizontal = rest_vertical[:, order], rest_horizontal[:, order]
     if not 0 < relaxation < 2:
         raise ValueError(f"reconstrain: relaxation {relaxation} must lie in (0, 2)")
     if max_move is None:
         max_move = _PUSH_BOUND - margin
     groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
-    lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)
+    lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)[:, order]
+    back = np.argsort(order)
     push_with_distance = getattr(collider, "push_out_with_distance", None)
     sweeps = 0
     history: list[float] = []  # summed excess stretch per sweep
@@ -187,8 +194,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         excess = worst = 0.0
         if collider is not None:
             X0 = X.copy()
-        for ia, ib, copy_b, limit2, goal, inv_rest, ka, kb in groups:
-            A, B = X[ia], X[ib]  # A a view into X; B a view unless copy_b
+        for ia, ib, limit2, goal, inv_rest, ka, kb in groups:
+            A, B = X[ia], X[ib]  # views into X
             d = B - A
             L2 = np.einsum("...k,...k->...", d, d)
             bad = L2 > limit2
@@ -202,10 +209,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             f = np.where(bad, relaxation - goal / L, 0.0)[..., None] * d
             A += ka * f
             B -= kb * f
-            if copy_b:
-                X[ib] = B
         if not changed:
-            return X, sweeps - 1
+            return X[:, back], sweeps - 1
         if collider is not None:
             D = X - X0
             n = np.sqrt(np.einsum("...k,...k->...", D, D))
@@ -234,4 +239,4 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             w_stall, history, worsts = None, [], []
         elif _stalled(history, stall):
             break  # stalled: the remaining constraints are infeasible (or nearly so)
-    return X, sweeps
+    return X[:, back], sweeps
