@@ -17,6 +17,7 @@ _MODULES = (
     "operators.retarget",
     "operators.export_fbx",
     "operators.report",
+    "operators.overlay",
     "addon.cli_command",
     "addon.panels",
 )

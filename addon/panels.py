@@ -118,6 +118,11 @@ class DRAPECAP_PT_results(_DrapeCapPanel, bpy.types.Panel):
         op = box.operator("drapecap.export_report", icon="GRAPH")
         op.armature, op.bone_map = arm.name, settings.bone_map
         box = layout.box()
+        box.label(text="Overlays on the footage (Folder: //overlays)")
+        row = box.row(align=True)
+        row.operator("drapecap.render_overlays", text="Fast", icon="IMAGE_DATA").method = "FAST"
+        row.operator("drapecap.render_overlays", text="Render", icon="RENDER_STILL").method = "RENDER"
+        box = layout.box()
         box.label(text="Retarget onto another rig")
         retarget = context.scene.drapecap_retarget
         box.prop(retarget, "target")
