@@ -15,6 +15,8 @@ import numpy as np
 
 from ..camera import Camera
 
+MAX_PAD_FACTOR = 1.0  # refuse overscan renders wider than three times the image
+
 
 def pixel_grid(size: tuple[int, int]) -> np.ndarray:
     """(h * w, 2) pixel centres (u, v) of a (w, h) image, row by row."""
@@ -27,7 +29,8 @@ def overscan_camera(camera: Camera) -> tuple[Camera, int]:
     """(distortion-free camera to render, padding in px) covering every ideal pixel ``camera`` needs.
 
     Raises ValueError naming the camera when its border pixels have no undistorted position (a lens
-    model folding over inside the image).
+    model folding over inside the image) or the render would be more than three times the image's size
+    (a wide fisheye).
     """
     if not camera.has_distortion:
         return replace(camera, extra=dict(camera.extra)), 0
@@ -36,10 +39,13 @@ def overscan_camera(camera: Camera) -> tuple[Camera, int]:
                              np.stack([np.zeros(h), np.arange(h)], 1), np.stack([np.full(h, w - 1), np.arange(h)], 1)])
     ideal = camera.undistort_pixels(border)
     if not np.all(np.isfinite(ideal)):
-        raise ValueError(f"camera '{camera.name}': dist cannot be inverted at the image border "
-                         f"(the lens model folds over); no overscan render can cover it")
+        raise ValueError(f"camera '{camera.name}': dist cannot be inverted at the image border (the lens model "
+                         f"folds over, or a fisheye sees 90 deg off axis); no pinhole render can cover it")
     need = max(0.0, -ideal.min(axis=0).min(), (ideal[:, 0] - (w - 1)).max(), (ideal[:, 1] - (h - 1)).max())
     pad = int(np.ceil(need)) + 2
+    if pad > MAX_PAD_FACTOR * max(w, h):
+        raise ValueError(f"camera '{camera.name}': dist needs a {w + 2 * pad}x{h + 2 * pad} pinhole render to cover "
+                         f"its {w}x{h} image (field of view too wide for a pinhole render); use the fast method")
     K = camera.K.copy()
     K[0, 2] += pad
     K[1, 2] += pad

@@ -15,10 +15,10 @@ DEPTH = 2.0
 TRIANGLE_UV = np.array([[20.3, 10.3], [60.2, 10.3], [20.3, 50.2]])
 
 
-def pinhole(dist=(), size=SIZE, name: str = "cam_a") -> Camera:
+def pinhole(dist=(), size=SIZE, name: str = "cam_a", fisheye: bool = False) -> Camera:
     """Camera at the origin looking down +z (world = camera axes), f = 100 px, centre (50, 40)."""
     K = np.array([[F_PX, 0, 50.0], [0, F_PX, 40.0], [0, 0, 1]])
-    return Camera(name, K, np.asarray(dist, float), np.eye(3), np.zeros(3), size)
+    return Camera(name, K, np.asarray(dist, float), np.eye(3), np.zeros(3), size, fisheye=fisheye)
 
 
 def lift(uv: np.ndarray, depth: float = DEPTH) -> np.ndarray:

@@ -40,8 +40,9 @@ class TestDrawOverlay:
         vs, us = np.nonzero(view.mask)
         assert (us.min(), us.max(), vs.min(), vs.max()) == (21, 59, 11, 49)
 
-    def test_distortion_bends_the_edges_when_refined(self):
-        cam = pinhole(dist=(-0.35, 0.08, 0.0, 0.0))
+    @pytest.mark.parametrize("dist, fisheye", [((-0.35, 0.08, 0.0, 0.0), False), ((-0.2, 0.02, 0.0, 0.0), True)])
+    def test_distortion_bends_the_edges_when_refined(self, dist, fisheye):
+        cam = pinhole(dist=dist, fisheye=fisheye)
         mesh = triangle_mesh(uv=np.array([[2.3, 2.3], [96.2, 2.3], [2.3, 76.2]]))
         ideal = cam.project(mesh.vertices, distort=False)
         grid = pixel_grid(SIZE)

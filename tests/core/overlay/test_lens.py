@@ -33,6 +33,12 @@ class TestOverscanCamera:
         X = lift(np.array([[10.0, 5.0], [70.0, 60.0]]))
         np.testing.assert_allclose(over.project(X), cam.project(X, distort=False) + pad, atol=1e-9)
 
+    def test_too_wide_a_field_of_view_is_refused(self):
+        wide = pinhole(dist=(0.01, 0.0, 0.0, 0.0), fisheye=True)
+        wide.K[0, 0] = wide.K[1, 1] = 42.0   # ~equidistant: the corners (64 px) are 87 deg off axis
+        with pytest.raises(ValueError, match="camera 'cam_a': dist needs a .* pinhole render"):
+            overscan_camera(wide)
+
     def test_folding_lens_is_refused(self):
         with pytest.raises(ValueError, match="camera 'cam_a': dist"):
             overscan_camera(pinhole(dist=(-2.5, 0.0, 0.0, 0.0)))
