@@ -49,6 +49,7 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True) 
     a, b = prepare_scene(spec, frames)
     session = build_session(bpy.context.scene, spec["armature"], spec["body"], a, b,
                             skirt_name=spec.get("skirt", "") if cloth else "")
+    skirt_truth = _skirt_truth(take, spec, session) if session.model.skirt is not None else None
     results = []
     t0 = time.perf_counter()
     for r in track(session.model, session.cameras, session.read_images, session.frames,
@@ -65,7 +66,52 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True) 
     out["wall_s_per_frame"] = wall / max(1, len(results))
     for stage in STAGES:
         out[f"t_{stage}"] = float(np.mean([r.timings.get(stage, 0.0) for r in results]))
+    if skirt_truth is not None:
+        out.update(skirt_errors(results, *skirt_truth))
     return out
+
+
+def _skirt_truth(take: Path, spec: dict, session):
+    """(coords of the skirt mesh's vertices on the grid, truth frames, (F, V, 3) truth vertices, faces) or None."""
+    import bpy
+
+    from drapecap.core.cloth.frame import transform_points
+    from drapecap.core.cloth.transfer import grid_coordinates
+    from drapecap.core.take import read_manifest, read_skirt_vertices
+    from drapecap.operators.rig_data import read_rest_shape
+
+    m = read_manifest(take)
+    if not m.truth.skirt_vertices:
+        return None
+    truth = read_skirt_vertices(take / m.truth.skirt_vertices)
+    rest, _ = read_rest_shape(bpy.data.objects[spec["skirt"]], bpy.data.objects[spec["armature"]])
+    if len(rest) != truth["vertices"].shape[1]:
+        return None
+    sk = session.model.skirt
+    coords = grid_coordinates(transform_points(sk.pelvis_rest, sk.grid.local), rest)
+    faces = truth["faces"]
+    tris = np.concatenate([faces[:, [0, 1, 2]], faces[:, [0, 2, 3]]]) if faces.shape[1] == 4 else faces
+    return coords, truth["frames"], truth["vertices"], tris
+
+
+def skirt_errors(results, coords, frames, vertices, tris) -> dict:
+    """Mean distance (mm) of the draped skirt, carried to the skirt mesh's vertices, from the physically
+    simulated one: per vertex (same vertex) and surface to surface (symmetric nearest point); one draping's ms."""
+    from drapecap.core.cloth.mesh_distance import exact_distance
+    from drapecap.core.cloth.transfer import interpolate_grid
+
+    per_vertex, surface, drape_ms = [], [], []
+    row = {int(f): i for i, f in enumerate(frames)}
+    for r in results:
+        if r.skirt is None or r.frame not in row:
+            continue
+        draped = interpolate_grid(r.skirt.result.positions, coords.ring, coords.column)
+        true = vertices[row[r.frame]].astype(float)
+        per_vertex.append(np.linalg.norm(draped - true, axis=1).mean())
+        surface.append(0.5 * (exact_distance(draped, true, tris).mean() + exact_distance(true, draped, tris).mean()))
+        drape_ms.append(1000 * r.skirt.result.times.get("total", np.nan))
+    return {"skirt_vertex_mm": 1000 * float(np.mean(per_vertex)), "skirt_surface_mm": 1000 * float(np.mean(surface)),
+            "drape_ms": float(np.mean(drape_ms))}
 
 
 def main(argv=None) -> int:
@@ -79,6 +125,8 @@ def main(argv=None) -> int:
     p.add_argument("--noise", default=None, choices=[None, "pixels", "boxes", "corrupt"])
     p.add_argument("--no-distortion", action="store_true")
     p.add_argument("--no-segmentation", action="store_true", help="plate differences instead of level sets")
+    p.add_argument("--cloth", default="on", choices=["on", "off", "both"],
+                   help="track skirt takes with the cloth model, without it, or both (the ablation)")
     p.add_argument("--cache", default=str(Path.home() / ".cache" / "drapecap-bench"))
     args = p.parse_args(argv)
     size = tuple(int(v) for v in args.size.split("x"))
@@ -90,7 +138,9 @@ def main(argv=None) -> int:
         p.error("nothing to benchmark: give --takes or --generate")
     rows = {}
     for take in takes:
-        rows[take.name] = bench_take(take, args.track, not args.no_segmentation)
+        for cloth in ((True, False) if args.cloth == "both" else (args.cloth == "on",)):
+            name = take.name + ("" if args.cloth != "both" else ("_cloth" if cloth else "_nocloth"))
+            rows[name] = bench_take(take, args.track, not args.no_segmentation, cloth)
     from drapecap.cli.evaluate import print_table
 
     print()

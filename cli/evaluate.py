@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 COLUMNS = ("knee_flexion", "hip_flexion", "hip_abduction", "hip_internal_rotation", "ankle_dorsiflexion")
-STAGES = ("read", "segment", "silhouette", "correspond", "solve", "total")
+STAGES = ("read", "segment", "silhouette", "correspond", "solve", "drape", "total")
 
 
 def evaluate_poses(subject, frames: list[int], poses: np.ndarray, truth_csv: Path) -> dict[str, float]:
@@ -26,10 +26,13 @@ def evaluate_poses(subject, frames: list[int], poses: np.ndarray, truth_csv: Pat
 
 
 def print_table(rows: dict[str, dict], stages: bool = True) -> None:
-    """Markdown table: one row per take."""
+    """Markdown table: one row per take (with the skirt columns when a row has them)."""
     head = ["take", "frames"] + [f"{c} mean / p95 (deg)" for c in COLUMNS] + ["lost", "IoU", "s/frame"]
     if stages:
         head += [f"{s} s" for s in STAGES[:-1]]
+    skirt = any("skirt_vertex_mm" in r for r in rows.values())
+    if skirt:
+        head += ["skirt vertex error (mm)", "skirt surface distance (mm)", "one draping (ms)"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for name, r in rows.items():
@@ -37,5 +40,8 @@ def print_table(rows: dict[str, dict], stages: bool = True) -> None:
                 [f"{int(r['lost_frames'])}", f"{r.get('iou', float('nan')):.3f}", f"{r['t_total']:.2f}"]
         if stages:
             cells += [f"{r.get('t_' + s, float('nan')):.3f}" for s in STAGES[:-1]]
+        if skirt:
+            cells += [f"{r.get('skirt_vertex_mm', float('nan')):.1f}", f"{r.get('skirt_surface_mm', float('nan')):.1f}",
+                      f"{r.get('drape_ms', float('nan')):.1f}"]
         print("| " + " | ".join(cells) + " |")
     print(f"\nmachine: {platform.machine()}, {os.cpu_count()} cores, Python {sys.version.split()[0]}", flush=True)

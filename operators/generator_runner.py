@@ -5,7 +5,9 @@ using :class:`GeneratorOperatorMixin` implements ``start`` (validate input, retu
 number of steps; raise ``UserError`` to refuse before anything changes), ``consume`` (write one result to
 the scene: results are written as they arrive, so a cancel keeps everything done so far) and ``finish``.
 In the UI it runs modally (timer, ``wm.progress_*``, ESC/right-click cancels); in background mode
-(``blender -b``, the bpy module) the same loop runs synchronously.
+(``blender -b``, the bpy module) the same loop runs synchronously. A generator may yield
+``core.jobs.Pending`` markers (progress without a result yet); on cancel, ``core.jobs.CancelRequested`` is
+thrown into it and whatever it still yields is consumed, so results computed but not yet handed out are kept.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ import time
 from typing import Any, Iterator
 
 import bpy
+
+from ..core.jobs import CancelRequested, Pending
 
 
 class UserError(Exception):
@@ -43,6 +47,7 @@ class GeneratorOperatorMixin:
             self.report({"ERROR"}, str(exc))
             return False
         self._done = 0
+        self._pending = 0  # steps worked on whose results are not handed out yet (core.jobs.Pending)
         self._started = time.perf_counter()
         self._failed = False
         return True
@@ -58,11 +63,36 @@ class GeneratorOperatorMixin:
             self.report({"ERROR"}, str(exc))
             self._failed = True
             return False
-        self.consume(context, item)
-        self._done += 1
+        if isinstance(item, Pending):
+            self._pending += 1
+            return True
+        self._consume(context, item)
         return True
 
+    def _consume(self, context, item) -> None:
+        self.consume(context, item)
+        self._done += 1
+        self._pending = max(0, self._pending - 1)
+
+    def _flush(self, context) -> None:
+        """On cancel: ask the generator for what it computed but has not handed out yet, and keep it."""
+        throw = getattr(self._gen, "throw", None)
+        if throw is None:
+            return
+        try:
+            item = throw(CancelRequested())
+            while True:
+                if not isinstance(item, Pending):
+                    self._consume(context, item)
+                item = next(self._gen)
+        except (StopIteration, CancelRequested, GeneratorExit):
+            pass
+        except UserError as exc:
+            self.report({"ERROR"}, str(exc))
+
     def _end(self, context, cancelled: bool) -> set[str]:
+        if cancelled and not self._failed:
+            self._flush(context)
         close = getattr(self._gen, "close", None)
         if close is not None:
             close()
@@ -102,7 +132,7 @@ class GeneratorOperatorMixin:
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
         more = self._step(context)
-        wm.progress_update(self._done)
+        wm.progress_update(self._done + self._pending)
         if context.area is not None:
             context.area.tag_redraw()
         if not more:

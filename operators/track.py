@@ -70,7 +70,8 @@ class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
                 raise
         self._interactive = not bpy.app.background
         self._frames_done: list[int] = []
-        gen = track(s.model, s.cameras, s.read_images, s.frames, settings, plates=s.plates, start_pose=start_pose)
+        gen = track(s.model, s.cameras, s.read_images, s.frames, settings, plates=s.plates, start_pose=start_pose,
+                    report_pending=True)
         return _reporting(gen), len(s.frames)
 
     def consume(self, context, result) -> None:

@@ -14,6 +14,7 @@ import cv2
 import numpy as np
 
 from ..camera import Camera
+from ..jobs import CancelRequested, Pending
 from .frame import StageTimer, fit_to_targets, neutral_prior, pose_model, silhouette_error, silhouette_ious, track_frame
 from .initialise import heading_candidates, silhouette_centre
 from .model import BodyModel
@@ -178,52 +179,63 @@ def first_frame(model: BodyModel, cameras, images, plates, frame: int, x: np.nda
 
 def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[int], Sequence[np.ndarray | None]],
           frames: Sequence[int], settings: TrackerSettings | None = None,
-          plates: Sequence[np.ndarray | None] | None = None, start_pose: np.ndarray | None = None
-          ) -> Iterator[FrameResult]:
+          plates: Sequence[np.ndarray | None] | None = None, start_pose: np.ndarray | None = None,
+          report_pending: bool = False) -> Iterator[FrameResult | Pending]:
     """Track ``frames`` in order, yielding each frame's result as soon as it is known.
 
     Args:
-        model: the subject (chain, skin, faces).
+        model: the subject (chain, skin, faces, skirt).
         cameras: the calibrated cameras, in the order ``read_images`` returns images.
         read_images: frame number -> one image (or None when missing) per camera.
         frames: frame numbers to track, consecutive.
         plates: one clean background plate (or None) per camera.
         start_pose: (P,) pose of the first frame's prediction; found automatically when None.
+        report_pending: also yield a :class:`~drapecap.core.jobs.Pending` for every frame tracked while the
+            automatic start's hypotheses are still undecided (so a UI can show progress and cancel).
+
+    Throwing :class:`~drapecap.core.jobs.CancelRequested` in stops the run after yielding the frames
+    tracked but not yet yielded (the best start so far).
     """
     settings = settings or TrackerSettings()
     first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
                              prior_root_weight=0.0, icp_iterations=3 * settings.icp_iterations)
     hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
-    for frame in frames:
-        timer = StageTimer()
-        with timer("read"):
-            images = list(read_images(frame))
-        if len(images) != len(cameras):
-            raise TrackingError(f"frame {frame}: {len(images)} images for {len(cameras)} cameras")
-        if hypotheses is None:
-            # A start pose is only a rough guess: no pull towards it but a weak one towards anatomical
-            # neutral, and more time to converge. Without one, the automatic guesses (a pose and the same
-            # turned round) are all tracked until their silhouette errors tell them apart.
-            starts = [start_pose.copy()] if start_pose is not None else initial_candidates(
-                model, cameras, images, plates, settings, timer)
-            hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
-                          for x in starts]
-        else:
-            for results in hypotheses:
-                history = [r.pose for r in results[-2:]]
-                results.append(track_frame(model, cameras, images, plates, frame, predict(model, history, settings),
-                                           settings, timer, cloth=ClothState.after(results[-1].skirt)))
-        if len(hypotheses) > 1 and not _decided(hypotheses, settings):
-            continue
-        if len(hypotheses) > 1:
-            hypotheses = [_chosen(hypotheses, settings)]
-            yield from hypotheses[0][:-1]
-        result = hypotheses[0][-1]
-        result.timings = dict(timer.seconds)  # includes the competing hypotheses' work on this frame
-        result.timings["total"] = sum(v for k, v in timer.seconds.items() if k != "total")
-        hypotheses[0] = hypotheses[0][-2:]
-        yield result
-    if hypotheses is not None and len(hypotheses) > 1:  # the take ended before the starts were told apart
+    try:
+        for frame in frames:
+            timer = StageTimer()
+            with timer("read"):
+                images = list(read_images(frame))
+            if len(images) != len(cameras):
+                raise TrackingError(f"frame {frame}: {len(images)} images for {len(cameras)} cameras")
+            if hypotheses is None:
+                # A start pose is only a rough guess: no pull towards it but a weak one towards anatomical
+                # neutral, and more time to converge. Without one, the automatic guesses (a pose and the same
+                # turned round) are all tracked until their silhouette errors tell them apart.
+                starts = [start_pose.copy()] if start_pose is not None else initial_candidates(
+                    model, cameras, images, plates, settings, timer)
+                hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
+                              for x in starts]
+            else:
+                for results in hypotheses:
+                    history = [r.pose for r in results[-2:]]
+                    results.append(track_frame(model, cameras, images, plates, frame,
+                                               predict(model, history, settings), settings, timer,
+                                               cloth=ClothState.after(results[-1].skirt)))
+            if len(hypotheses) > 1 and not _decided(hypotheses, settings):
+                if report_pending:
+                    yield Pending(frame, f"{len(hypotheses)} start hypotheses")
+                continue
+            if len(hypotheses) > 1:
+                hypotheses = [_chosen(hypotheses, settings)]
+                yield from hypotheses[0][:-1]
+            result = hypotheses[0][-1]
+            result.timings = dict(timer.seconds)  # includes the competing hypotheses' work on this frame
+            result.timings["total"] = sum(v for k, v in timer.seconds.items() if k != "total")
+            hypotheses[0] = hypotheses[0][-2:]
+            yield result
+    except CancelRequested:
+        pass
+    if hypotheses is not None and len(hypotheses) > 1:  # stopped or ended before the starts were told apart
         yield from _chosen(hypotheses, settings)
 
 

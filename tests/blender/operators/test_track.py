@@ -84,6 +84,40 @@ class TestTrackOperator:
         assert all(v == [a] for v in keys_by_curve(arm).values())
 
 
+    def test_cancel_while_the_start_is_undecided_keeps_the_frames(self, walk_take, monkeypatch):
+        """ESC while the automatic start's hypotheses are still tracked side by side (nothing yielded yet)."""
+        import drapecap.operators.track as track_module
+        from drapecap.core.jobs import Pending
+
+        real = track_module.track
+
+        class EscapeAtFirstPending:
+            def __init__(self, gen):
+                self.gen = gen
+
+            def __iter__(self):
+                return self
+
+            def __next__(self):
+                item = next(self.gen)
+                if isinstance(item, Pending):
+                    raise KeyboardInterrupt  # ESC between two frames of the undecided start
+                return item
+
+            def throw(self, exc):
+                return self.gen.throw(exc)
+
+            def close(self):
+                self.gen.close()
+
+        monkeypatch.setattr(track_module, "track", lambda *a, **k: EscapeAtFirstPending(real(*a, **k)))
+        spec, a, b = prepared(walk_take)
+        arm = bpy.data.objects[spec["armature"]]
+        result = bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], icp_iterations=2)
+        assert result == {"CANCELLED"}
+        assert all(v == [a] for v in keys_by_curve(arm).values())
+
+
 class TestTrackBadInput:
     def test_footage_shorter_than_range(self, walk_take):
         spec, a, b = prepared(walk_take)

@@ -92,3 +92,26 @@ class TestInitialPose:
         print("initial pose: knee error", err, "root rotation error", yaw_err)
         # Capsule legs show their heading only through the small feet: measured 6.6 deg here.
         assert yaw_err < 10.0 and err.max() < 2.0
+
+
+class TestTrackCancel:
+    def test_cancel_while_starts_undecided_yields_the_best_so_far(self):
+        from drapecap.core.jobs import CancelRequested, Pending
+
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 4)
+        frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
+        # decide only after 4 frames: the first frames are pending
+        settings = TrackerSettings(segment=False, icp_iterations=3, start_min_frames=4, start_max_frames=4,
+                                   samples=0)
+        gen = track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates, report_pending=True)
+        first, second = next(gen), next(gen)
+        assert first == Pending(1, first.note) and second.step == 2
+        flushed = [gen.throw(CancelRequested())] + list(gen)
+        assert [r.frame for r in flushed] == [1, 2]
+        # the same frames as a take that ended after frame 2 (the starts undecided then too)
+        ended = list(track(model, cams, lambda f: frames[f], [1, 2], settings, plates=plates))
+        for a, b in zip(flushed, ended):
+            np.testing.assert_array_equal(a.pose, b.pose)
