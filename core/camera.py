@@ -87,7 +87,9 @@ class Camera:
 
     @property
     def has_distortion(self) -> bool:
-        return bool(np.any(self.dist != 0))
+        """Whether projection bends straight lines: any coefficient, or a fisheye (the equidistant model
+        maps the angle, not its tangent, even with all coefficients zero)."""
+        return bool(self.fisheye or np.any(self.dist != 0))
 
     def with_pose(self, R: np.ndarray, t: np.ndarray) -> "Camera":
         return replace(self, R=np.array(R, float), t=np.array(t, float), extra=dict(self.extra))

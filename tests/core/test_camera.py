@@ -56,6 +56,19 @@ class TestProject:
         np.testing.assert_allclose(a.project(X, distort=False), b.project(X), atol=1e-12)
 
 
+class TestFisheyeWithoutCoefficients:
+    def test_equidistant_even_with_zero_coefficients(self):
+        cam = Camera("f", [[100, 0, 50], [0, 100, 50], [0, 0, 1]], np.zeros(4), np.eye(3), [0, 0, 0], (100, 100),
+                     fisheye=True)
+        assert cam.has_distortion
+        uv = cam.project([[1.0, 0.0, 1.0]])  # 45 deg off axis: r = f * theta
+        np.testing.assert_allclose(uv, [[50 + 100 * np.pi / 4, 50]], atol=1e-9)
+        ref, _ = cv2.fisheye.projectPoints(np.array([[[1.0, 0.0, 1.0]]]), np.zeros(3), np.zeros(3), cam.K,
+                                           np.zeros(4))
+        np.testing.assert_allclose(uv, ref.reshape(1, 2), atol=1e-9)
+        np.testing.assert_allclose(cam.undistort_pixels(uv), [[150.0, 50.0]], atol=1e-6)
+
+
 class TestResized:
     def test_pinned_numbers(self):
         cam = Camera("c", [[100, 0, 49.5], [0, 200, 39.5], [0, 0, 1]], [], np.eye(3), [0, 0, 0], (100, 80))
