@@ -122,7 +122,7 @@ def main(argv=None) -> int:
     p.add_argument("--track", default="", help="A:B frames to track (default: the whole take)")
     p.add_argument("--size", default="640x480")
     p.add_argument("--skirt", action="store_true", help="generate takes with the physical skirt")
-    p.add_argument("--noise", default=None, choices=[None, "pixels", "boxes", "corrupt"])
+    p.add_argument("--noise", default=None, choices=[None, "pixels", "boxes", "corrupt", "paper"])
     p.add_argument("--no-distortion", action="store_true")
     p.add_argument("--no-segmentation", action="store_true", help="plate differences instead of level sets")
     p.add_argument("--cloth", default="on", choices=["on", "off", "both"],

@@ -2,14 +2,15 @@
 
 - ``pixels``: 25 % of all pixels replaced by uniform random values;
 - ``boxes``: box-shaped occlusions of random size and grey value in every view;
-- ``corrupt``: a few consecutive frames stored completely wrong (wrong row stride, like a broken grab).
+- ``corrupt``: a few consecutive frames stored completely wrong (wrong row stride, like a broken grab);
+- ``paper``: the paper's combined test (Fig. 16): pixel noise and boxes in every view, and a corrupted run.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-NOISES = ("pixels", "boxes", "corrupt")
+NOISES = ("pixels", "boxes", "corrupt", "paper")
 PIXEL_FRACTION = 0.25
 
 
@@ -75,4 +76,6 @@ def degrade(image: np.ndarray, noise: str | None, seed: int, camera_index: int, 
         return replace_pixels(image, rng)
     if noise == "boxes":
         return add_boxes(image, rng)
-    return corrupt_image(image, rng) if frame in corrupted else image
+    if frame in corrupted:
+        return corrupt_image(image, rng)
+    return add_boxes(replace_pixels(image, rng), rng) if noise == "paper" else image

@@ -50,7 +50,7 @@ class TakeSettings:
         frames: take length at 60 fps (a BVH may give fewer).
         size: (width, height) of the footage in pixels.
         skirt: False for the no-skirt variant.
-        noise: None | "pixels" | "boxes" | "corrupt".
+        noise: None | "pixels" | "boxes" | "corrupt" | "paper" (noise, boxes and a corrupted run).
         distortion: mild radial lens distortion on the footage (and in the calibration).
         seed: seed of the degradations.
         preroll: cloth settling frames before the take.
@@ -222,7 +222,8 @@ def generate_take(out: Path | str, settings: TakeSettings | None = None, overwri
     cameras, radius = _fit_cameras(settings, full)
     w, h = settings.size
     progress(f"cameras: ring of radius {radius:.1f} m, {w}x{h}{' with distortion' if settings.distortion else ''}")
-    corrupted = set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise == "corrupt" else set()
+    corrupted = (set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise in ("corrupt", "paper")
+                 else set())
     with atomic_directory(out, overwrite=overwrite) as tmp:
         scene, subject = _build_scene(tmp, settings, full, last, cameras, radius)
         _write_truth(tmp, settings, scene, subject, first, last, progress)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.sample_scenes.degrade import add_boxes, corrupt_frames, degrade, replace_pixels
+from drapecap.sample_scenes.degrade import _rng, add_boxes, corrupt_frames, degrade, replace_pixels
 
 
 def image() -> np.ndarray:
@@ -45,6 +45,15 @@ class TestDegrade:
         img = np.random.default_rng(0).integers(0, 255, (120, 160, 3), dtype=np.uint8)
         assert degrade(img, "corrupt", 0, 0, 5, {6}) is img
         assert np.abs(degrade(img, "corrupt", 0, 0, 6, {6}).astype(int) - img).mean() > 20
+
+    def test_paper_is_noise_and_boxes_then_corrupt_runs(self):
+        img = np.full((120, 160, 3), 128, np.uint8)
+        out = degrade(img, "paper", 3, 0, 5, {9})
+        rng = _rng(3, 0, 5)
+        assert np.array_equal(out, add_boxes(replace_pixels(img, rng), rng))
+        changed = np.any(out != 128, axis=2).mean()
+        assert 0.25 <= changed <= 0.25 + 0.22 * 0.22 * 5 + 0.01
+        assert np.abs(degrade(img, "paper", 3, 0, 9, {9}).astype(int) - img).mean() > 0
 
     def test_unknown(self):
         with pytest.raises(ValueError, match="unknown noise"):
