@@ -42,12 +42,12 @@ class DrapeParams:
     max_stretch: float = 1.1
     reconstrain_iterations: int = 30
     reconstrain_target: float | None = None
-    reconstrain_relaxation: float = 1.5
     margin: float = 0.002
     lift_step_deg: float = 5.0
     lift_max_deg: float = 120.0
     query_bound: float = 0.08
     up: np.ndarray = field(default_factory=lambda: WORLD_UP.copy())
+    reconstrain_relaxation: float = 1.5  # new fields last: positional construction unchanged
     contact_slide: float = 0.5
 
     def __post_init__(self) -> None:
