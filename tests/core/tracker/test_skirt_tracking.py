@@ -98,7 +98,7 @@ class TestTrackWithSkirt:
               "| winds", [(round(wind_heading(r.skirt.wind)), r.skirt.wind.force_deg) if r.skirt.wind else None
                           for r in results])
         assert all(r.skirt is not None for r in results)
-        # Measured 3.9 deg mean (the knees are hidden under the skirt; re-draping after each pose step is
+        # Measured 4.65 deg mean (the knees are hidden under the skirt; re-draping after each pose step is
         # not smooth in the pose, so the fit settles a few degrees off even from the true pose) against
         # 35-50 deg without the cloth model, whose legs are dragged out to the skirt's outline.
         assert err.mean() < 5.0
