@@ -82,8 +82,9 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
         return error(x, small_cams, small_targets)
 
     stride = np.deg2rad(settings.initial_stride_deg)
+    centre = _placed_centre(model, small_cams, centre, timer)
     at_headings = [leg for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)
-                   for leg in _with_legs(model.chain, x, [(0.0, 0.0), (stride, -stride), (-stride, stride)])]
+                   for leg in _with_legs(model.chain, x, start_leg_configs(stride))]
     fits = [search(x) for x in at_headings]
     errs = np.array([search_error(x) for x in fits]).reshape(len(settings.headings), -1).min(axis=1)
     best_headings = np.argsort(errs)[:2]
@@ -101,6 +102,22 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
     return sorted([best, turned], key=error)
 
 
+def _placed_centre(model: BodyModel, cameras: Sequence[Camera], centre: np.ndarray, timer: StageTimer) -> np.ndarray:
+    """Where to put the rest model's vertex centroid so that its *silhouettes'* centre lands on ``centre``
+    ((3,) m, from the footage's masks). The two differ by metres' fractions for a body whose area is not
+    spread like its vertices (a skirt adds outline around the hips): one correction step, measured on the
+    rest model placed at ``centre`` with its masks' rays intersected like the footage's."""
+    x = heading_candidates(model.chain, model.rest_centroid(), centre, [0.0])[0]
+    posed = pose_model(model, x, None, timer)
+    with timer("silhouette"):
+        masks = [model.mask(posed, c) for c in cameras]
+    try:
+        seen = silhouette_centre(cameras, masks)
+    except ValueError:
+        return centre
+    return centre - (seen - centre)
+
+
 def _downscaled(cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None], scale: float
                 ) -> tuple[list[Camera], list[views.ViewTarget | None]]:
     """Cameras and segmentation targets at ``scale`` times the resolution (area-averaged masks)."""
@@ -115,18 +132,25 @@ def _downscaled(cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | 
     return cams, out
 
 
-def _with_legs(chain, x: np.ndarray, hips: Sequence[tuple[float, float]]) -> list[np.ndarray]:
-    """``x`` with each (left, right) hip flexion, radians (chains without hip DoF names: ``x`` alone)."""
-    try:
-        il, ir = chain.layout.index("thigh.L:0"), chain.layout.index("thigh.R:0")
-    except Exception:
-        return [x]
+def _with_legs(chain, x: np.ndarray, configs: Sequence[dict[str, float]]) -> list[np.ndarray]:
+    """``x`` with each config's DoFs set ({"thigh.L:0": rad, ...}); DoFs the chain lacks are ignored."""
+    names = set(chain.layout.names)
     out = []
-    for hl, hr in hips:
+    for config in configs:
         y = x.copy()
-        y[il], y[ir] = hl, hr
+        for name, value in config.items():
+            if name in names:
+                y[chain.layout.index(name)] = value
         out.append(chain.clamp(y))
     return out
+
+
+def start_leg_configs(angle: float) -> list[dict[str, float]]:
+    """Leg configurations tried at every heading: straight, a stride either way (hip flexion +-angle) and
+    the legs spread sideways (abduction ``angle``). A skirt hides the thighs, so a sideways spread looks
+    like a stride seen from 90 degrees off: both must be tried for the heading to be told."""
+    return [{}, {"thigh.L:0": angle, "thigh.R:0": -angle}, {"thigh.L:0": -angle, "thigh.R:0": angle},
+            {"thigh.L:1": angle, "thigh.R:1": angle}]
 
 
 def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.ndarray | None,
