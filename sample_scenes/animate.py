@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from ..core.angles import BONES, rest_frames
 from ..core.angles.motion import Motion
+from ..operators.results import action_fcurves
 from .subject import bone_world_matrices
 
 # Cloth: a light cotton skirt (Blender's "Cotton" preset values, quality lowered for speed).
@@ -40,26 +41,9 @@ def keyframe_motion(armature: bpy.types.Object, motion: Motion, first_frame: int
         pb = armature.pose.bones["pelvis"]
         pb.location = loc[k]
         pb.keyframe_insert("location", frame=f)
-    for fc in _fcurves(armature):
+    for fc in action_fcurves(armature):
         for kp in fc.keyframe_points:
             kp.interpolation = "LINEAR"
-
-
-def _fcurves(obj: bpy.types.Object) -> list:
-    """The object's F-curves (Blender 4.4+ layered actions, or legacy ones)."""
-    ad = obj.animation_data
-    if ad is None or ad.action is None:
-        return []
-    action = ad.action
-    if getattr(action, "is_action_layered", False):
-        out = []
-        for layer in action.layers:
-            for strip in layer.strips:
-                bag = strip.channelbag(ad.action_slot) if ad.action_slot else None
-                if bag is not None:
-                    out.extend(bag.fcurves)
-        return out
-    return list(action.fcurves)
 
 
 def add_cloth(skirt: bpy.types.Object, body: bpy.types.Object, frame_start: int, frame_end: int) -> bpy.types.Modifier:
