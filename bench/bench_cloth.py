@@ -94,7 +94,7 @@ def bench_subject(runs: int) -> None:
         print(f"\nsynthetic subject: skipped ({exc})")
         return
     from drapecap.core.cloth import skirt_from_mesh
-    from drapecap.core.cloth.mesh_distance import exact_distance
+    from drapecap.core.mesh import exact_distance
 
     body, spec = Anthropometry(), SkirtSpec()
     bm, sm = body_mesh(body), skirt_mesh(spec, body)

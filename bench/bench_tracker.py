@@ -97,7 +97,7 @@ def _skirt_truth(take: Path, spec: dict, session):
 def skirt_errors(results, coords, frames, vertices, tris) -> dict:
     """Mean distance (mm) of the draped skirt, carried to the skirt mesh's vertices, from the physically
     simulated one: per vertex (same vertex) and surface to surface (symmetric nearest point); one draping's ms."""
-    from drapecap.core.cloth.mesh_distance import exact_distance
+    from drapecap.core.mesh import exact_distance
     from drapecap.core.cloth.transfer import interpolate_grid
 
     per_vertex, surface, drape_ms = [], [], []

@@ -17,7 +17,7 @@ from .drape import DrapeState, drape_grid, kinematic_step, lower_until_contact
 from .frame import FORWARD_LOCAL, LEFT_LOCAL, UP_LOCAL, WORLD_UP, column_directions
 from .grid import SkirtGrid, edge_lengths, grid_faces, skirt_from_measures
 from .joints import hanging_bones
-from .mesh_distance import exact_distance
+from ..mesh import exact_distance
 from .params import DrapeParams
 from .resample import skirt_from_mesh, tube_axis
 from .segments import find_segments, hanging_pivots

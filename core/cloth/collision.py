@@ -34,7 +34,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.spatial import cKDTree
 
-from .mesh_distance import check_mesh, orient_outward
+from ..mesh import check_mesh, orient_outward
 
 # points per k-d tree leaf: a cheaper build and ~30 % faster queries than scipy's 16 for the
 # draping queries (a few dozen to a thousand points near the surface), measured on the legs body

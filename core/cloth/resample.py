@@ -17,7 +17,7 @@ import numpy as np
 
 from .frame import FORWARD_LOCAL, UP_LOCAL, check_transform, invert_transform, transform_points
 from .grid import SkirtGrid
-from .mesh_distance import check_mesh
+from ..mesh import check_mesh
 
 
 def tube_axis(V: np.ndarray, F: np.ndarray, up: np.ndarray = UP_LOCAL, name: str = "skirt mesh"

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..cloth.mesh_distance import orient_outward
+from ..mesh import orient_outward
 from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.skinning import Skin
 from ..camera import Camera

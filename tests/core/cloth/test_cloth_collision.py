@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drapecap.core.cloth.collision import CollisionBody, SurfaceSampler
-from drapecap.core.cloth.mesh_distance import exact_distance
+from drapecap.core.mesh import exact_distance
 from drapecap.core.cloth.primitives import capped_cylinder_sd, cylinder_mesh, legs_body
 
 P0, P1, RADIUS = np.array([0.0, 0, 0]), np.array([0.0, 0, 0.8]), 0.08

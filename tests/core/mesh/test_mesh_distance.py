@@ -1,11 +1,11 @@
-"""core/cloth/mesh_distance.py: exact closest points on triangles."""
+"""core/mesh/distance.py: mesh validation, outward winding and exact closest points on triangles."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from drapecap.core.cloth.mesh_distance import check_mesh, closest_on_triangles, exact_distance, orient_outward
+from drapecap.core.mesh import check_mesh, closest_on_triangles, exact_distance, orient_outward
 from drapecap.core.cloth.primitives import cylinder_mesh, plane_mesh
 
 A, B, C = np.array([0.0, 0, 0]), np.array([1.0, 0, 0]), np.array([0.0, 1, 0])
