@@ -8,7 +8,7 @@ loses nothing already yielded.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Callable, Iterator, Sequence
+from typing import Callable, Generator, Iterator, Sequence
 
 import cv2
 import numpy as np
@@ -47,7 +47,20 @@ def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[n
 def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                        plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
                        timer: StageTimer) -> list[np.ndarray]:
-    """First-frame pose guesses; returns the best fit and the best fit turned by 180 deg about the vertical,
+    """:func:`search_candidates` run to the end: the first frame's pose guesses."""
+    search = search_candidates(model, cameras, images, plates, settings, timer)
+    while True:
+        try:
+            next(search)
+        except StopIteration as done:
+            return done.value
+
+
+def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
+                      plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
+                      timer: StageTimer) -> Generator[None, None, list[np.ndarray]]:
+    """First-frame pose guesses, yielding None after every fit (so a caller can show progress or stop)
+    and returning the list; returns the best fit and the best fit turned by 180 deg about the vertical,
     the better one first. A subject standing straight looks much the same from behind (only the feet and
     the knees' bending direction tell), so the tracker keeps both until the first frame is fitted.
 
@@ -85,16 +98,26 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
     centre = _placed_centre(model, small_cams, centre, timer)
     at_headings = [leg for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)
                    for leg in _with_legs(model.chain, x, start_leg_configs(stride))]
-    fits = [search(x) for x in at_headings]
+    fits = []
+    for x in at_headings:
+        fits.append(search(x))
+        yield
     errs = np.array([search_error(x) for x in fits]).reshape(len(settings.headings), -1).min(axis=1)
     best_headings = np.argsort(errs)[:2]
     # at the two best headings: a grid of hip and knee flexions, started from each heading's best fit
     k = len(fits) // len(settings.headings)
     per_heading = [fits[i * k:(i + 1) * k] for i in range(len(settings.headings))]
     starts = [leg for h in best_headings for leg in leg_grid(model.chain, per_heading[h][0], settings)]
-    coarse_fits = [search(x) for x in starts] + [f for h in best_headings for f in per_heading[h]]
+    coarse_fits = []
+    for x in starts:
+        coarse_fits.append(search(x))
+        yield
+    coarse_fits += [f for h in best_headings for f in per_heading[h]]
     best_few = np.argsort([search_error(x) for x in coarse_fits])[:3]
-    refined = [solve(coarse_fits[i]) for i in best_few]
+    refined = []
+    for i in best_few:
+        refined.append(solve(coarse_fits[i]))
+        yield
     best = min(refined, key=error)
     turn = np.zeros(model.chain.layout.size)
     turn[2] = np.pi
@@ -235,8 +258,11 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                 # A start pose is only a rough guess: no pull towards it but a weak one towards anatomical
                 # neutral, and more time to converge. Without one, the automatic guesses (a pose and the same
                 # turned round) are all tracked until their silhouette errors tell them apart.
-                starts = [start_pose.copy()] if start_pose is not None else initial_candidates(
-                    model, cameras, images, plates, settings, timer)
+                if start_pose is not None:
+                    starts = [start_pose.copy()]
+                else:
+                    search = search_candidates(model, cameras, images, plates, settings, timer)
+                    starts = yield from _ticks(search, frame, report_pending)
                 hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
                               for x in starts]
             else:
@@ -261,6 +287,18 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
         pass
     if hypotheses is not None and len(hypotheses) > 1:  # stopped or ended before the starts were told apart
         yield from _chosen(hypotheses, settings)
+
+
+def _ticks(search: Generator[None, None, list[np.ndarray]], frame: int, report: bool
+           ) -> Generator[Pending, None, list[np.ndarray]]:
+    """Run the first frame's search, turning its ticks into Pending markers when ``report``; its result."""
+    while True:
+        try:
+            next(search)
+        except StopIteration as done:
+            return done.value
+        if report:
+            yield Pending(frame, "searching the first pose")
 
 
 def _mean_error(results: list[FrameResult]) -> float:

@@ -100,7 +100,7 @@ class TestTrackOperator:
 
             def __next__(self):
                 item = next(self.gen)
-                if isinstance(item, Pending):
+                if isinstance(item, Pending) and "hypotheses" in item.note:
                     raise KeyboardInterrupt  # ESC between two frames of the undecided start
                 return item
 

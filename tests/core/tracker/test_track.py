@@ -107,8 +107,13 @@ class TestTrackCancel:
         settings = TrackerSettings(segment=False, icp_iterations=3, start_min_frames=4, start_max_frames=4,
                                    samples=0)
         gen = track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates, report_pending=True)
-        first, second = next(gen), next(gen)
-        assert first == Pending(1, first.note) and second.step == 2
+        seen = []
+        while not seen or seen[-1].step < 2:
+            seen.append(next(gen))
+        # the first frame's search ticks, then each frame tracked while the two starts are undecided
+        assert all(isinstance(p, Pending) for p in seen)
+        assert [p.step for p in seen if "hypotheses" in p.note] == [1, 2]
+        assert sum("search" in p.note for p in seen) > 10
         flushed = [gen.throw(CancelRequested())] + list(gen)
         assert [r.frame for r in flushed] == [1, 2]
         # the same frames as a take that ended after frame 2 (the starts undecided then too)
