@@ -48,6 +48,7 @@ class GeneratorOperatorMixin:
             return False
         self._done = 0
         self._pending = 0  # steps worked on whose results are not handed out yet (core.jobs.Pending)
+        self._pending_steps: set = set()
         self._started = time.perf_counter()
         self._failed = False
         return True
@@ -64,7 +65,9 @@ class GeneratorOperatorMixin:
             self._failed = True
             return False
         if isinstance(item, Pending):
-            self._pending += 1
+            if item.step not in self._pending_steps:  # several ticks may come for one step
+                self._pending_steps.add(item.step)
+                self._pending += 1
             return True
         self._consume(context, item)
         return True
