@@ -212,6 +212,7 @@ def estimate_wind(model: BodyModel, cameras, targets, posed: PosedModel, ious: n
         if force == 0.0:  # no wind yet: every direction is a neighbour
             candidates = [(h, step) for h in np.arange(0.0, 360.0, max(settings.wind_turn_deg, 1.0))]
         for h, f in candidates:
+            f = min(f, settings.wind_max_force_deg)
             key = (round(h % 360.0, 3), round(f, 3))
             if key in tried:
                 continue
@@ -219,7 +220,8 @@ def estimate_wind(model: BodyModel, cameras, targets, posed: PosedModel, ious: n
             trial = pose_model(model, posed.x, ClothState(wind=wind_from(h, f), start=start), timer)
             trial_ious = silhouette_ious(model, cameras, targets, trial, timer)
             err = silhouette_error(trial_ious)
-            if err < best_err - 1e-6:
+            # a lifted skirt is explained by the legs under it or by wind: wind must earn its keep
+            if err < best_err - settings.wind_min_gain:
                 best, best_ious, best_err, improved = trial, trial_ious, err, True
         if improved:
             w = best.skirt.wind

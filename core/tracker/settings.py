@@ -78,5 +78,7 @@ class TrackerSettings:
     wind_search_rounds: int = 2
     wind_turn_deg: float = 45.0
     wind_force_step_deg: float = 10.0
+    wind_max_force_deg: float = 45.0
+    wind_min_gain: float = 1e-6
     lost_iou: float = 0.6
     seed: int = 0

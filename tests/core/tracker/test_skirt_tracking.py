@@ -105,3 +105,23 @@ class TestTrackWithSkirt:
         assert bare_err.mean() > 3 * err.mean()
         assert iou.mean() > bare_iou.mean() + 0.03
         assert all(r.timings.get("drape", 0) > 0 for r in results)
+
+
+class TestEstimateWind:
+    def test_force_stays_within_its_limit(self):
+        from drapecap.core.tracker import views
+        from drapecap.core.tracker.frame import StageTimer, estimate_wind, silhouette_ious
+
+        model = skirted(capsule_model())
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        x = walk_poses(model, 1)[0]
+        images = render_skirted(model, cams, plates, x, wind_from(0.0, 40.0))  # a strong wind in the footage
+        targets = [views.target_from_mask(views.foreground_mask(im, pl)) for im, pl in zip(images, plates)]
+        settings = TrackerSettings(segment=False, wind_max_force_deg=15.0, wind_search_rounds=4)
+        timer = StageTimer()
+        posed = model.pose(x)
+        best, ious = estimate_wind(model, cams, targets, posed, silhouette_ious(model, cams, targets, posed, timer),
+                                   settings, timer)
+        assert best.skirt.wind is not None and 0 < best.skirt.wind.force_deg <= 15.0
+        assert np.nanmean(ious) > np.nanmean(silhouette_ious(model, cams, targets, posed, timer))
