@@ -10,28 +10,16 @@ only by ``finish()``: a cancelled or failed run keeps its PNGs but leaves no vid
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from ..take.atomic import write_bytes_atomic
+
 PNG_PATTERN = "{frame:06d}.png"
 MASK_FOLDER = "masks"
 VIDEO_CODECS = (("mp4v", ".mp4"), ("MJPG", ".avi"))
-
-
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def write_png_atomic(path: Path, image_rgb: np.ndarray, compression: int = 3) -> None:

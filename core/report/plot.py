@@ -6,9 +6,6 @@ degrees on the y axis, a legend above the panels and the take's name in the titl
 
 from __future__ import annotations
 
-import contextlib
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -16,7 +13,7 @@ from typing import Mapping
 import cv2
 import numpy as np
 
-from ..take.atomic import PARTIAL_PREFIX
+from ..take.atomic import write_bytes_atomic
 from . import canvas
 from .ticks import padded_limits, tick_label, ticks
 
@@ -54,19 +51,6 @@ class AxesBox:
         fx = (np.asarray(x, dtype=np.float64) - self.xlim[0]) / (self.xlim[1] - self.xlim[0])
         fy = (np.asarray(y, dtype=np.float64) - self.ylim[0]) / (self.ylim[1] - self.ylim[0])
         return self.left + fx * (self.right - self.left), self.bottom - fy * (self.bottom - self.top)
-
-
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` through a temporary file in the same folder and a rename (as core.take's text writer)."""
-    fd, tmp = tempfile.mkstemp(prefix=PARTIAL_PREFIX, dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
 
 
 def _broken_at_gaps(frames: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
