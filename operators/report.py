@@ -12,12 +12,9 @@ import bpy
 import numpy as np
 
 from ..core.report import PlotError, ReportError, build_report, plot_angles, write_report
-from ..core.rig.bone_map import load_bone_map
 from ..core.take import read_angles_csv
 from ..core.take.errors import TakeError
-from .results import (ResultsError, _armature, _ResultsOperator, action_fcurves, chain_angle_table, scene_fps,
-                      tracked_frames)
-from .rig_data import load_subject, read_chain_pose
+from .results import ResultsError, _armature, _ResultsOperator, action_fcurves, scene_fps, tracked_angle_table
 from .track import PROP_CONFIDENCE, PROP_ERROR
 
 PLOT_NAME = "angles.png"
@@ -28,25 +25,6 @@ def keyed_values(obj: bpy.types.Object, prop: str, frames: list[int]) -> np.ndar
     path = f'["{prop}"]'
     fc = next((fc for fc in action_fcurves(obj) if fc.data_path == path), None)
     return None if fc is None else np.array([fc.evaluate(f) for f in frames])
-
-
-def tracked_angle_table(context, arm: bpy.types.Object, bone_map_path: str = "") -> tuple[list[int], dict]:
-    """The tracked frames and every angles-CSV column -> (F,) on them (the scene's frame is restored).
-
-    Raises ResultsError when the armature has no tracked frames, RigError for a rig without legs.
-    """
-    frames = tracked_frames(arm)
-    if not frames:
-        raise ResultsError(f"armature '{arm.name}' has no tracked frames (no '{PROP_CONFIDENCE}' keys); track it first")
-    bone_map = load_bone_map(bpy.path.abspath(bone_map_path)) if bone_map_path else None
-    subject, _ = load_subject(arm, bone_map=bone_map)
-    scene = context.scene
-    current = scene.frame_current
-    try:
-        poses = np.array([read_chain_pose(arm, subject, frame=f) for f in frames])
-    finally:
-        scene.frame_set(current)
-    return frames, chain_angle_table(subject, poses)
 
 
 def _output_folder(directory: str) -> Path:

@@ -173,6 +173,26 @@ def _output_path(filepath: str, suffix: str) -> Path:
     return path
 
 
+
+def tracked_angle_table(context, arm: bpy.types.Object, bone_map_path: str = "") -> tuple[list[int], dict]:
+    """The tracked frames and every angles-CSV column -> (F,) on them (the scene's frame is restored).
+
+    Raises ResultsError when the armature has no tracked frames, RigError for a rig without legs.
+    """
+    frames = tracked_frames(arm)
+    if not frames:
+        raise ResultsError(f"armature '{arm.name}' has no tracked frames (no '{PROP_CONFIDENCE}' keys); track it first")
+    bone_map = load_bone_map(bpy.path.abspath(bone_map_path)) if bone_map_path else None
+    subject, _ = load_subject(arm, bone_map=bone_map)
+    scene = context.scene
+    current = scene.frame_current
+    try:
+        poses = np.array([read_chain_pose(arm, subject, frame=f) for f in frames])
+    finally:
+        scene.frame_set(current)
+    return frames, chain_angle_table(subject, poses)
+
+
 class _ResultsOperator:
     """execute() runs ``run``; a ResultsError, RigError or OSError is reported as an error and cancels."""
 
@@ -288,19 +308,8 @@ class DRAPECAP_OT_export_angles_csv(_ExportOperator, bpy.types.Operator):
     def run(self, context) -> str:
         arm = _armature(context, self.armature)
         path = _output_path(self.filepath, ".csv")
-        frames = tracked_frames(arm)
-        if not frames:
-            raise ResultsError(f"armature '{arm.name}' has no tracked frames (no '{PROP_CONFIDENCE}' keys); "
-                               f"track it first")
-        bone_map = load_bone_map(bpy.path.abspath(self.bone_map)) if self.bone_map else None
-        subject, _ = load_subject(arm, bone_map=bone_map)
-        scene = context.scene
-        current = scene.frame_current
-        try:
-            poses = np.array([read_chain_pose(arm, subject, frame=f) for f in frames])
-        finally:
-            scene.frame_set(current)
-        write_angles_csv(path, np.array(frames), scene_fps(scene), chain_angle_table(subject, poses))
+        frames, angles = tracked_angle_table(context, arm, self.bone_map)
+        write_angles_csv(path, np.array(frames), scene_fps(context.scene), angles)
         return f"wrote {path} ({len(frames)} tracked frames)"
 
 
