@@ -35,8 +35,11 @@ def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool
     return out
 
 
-def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True) -> dict:
-    """Track one take with the core tracker (stage timings kept) and score it against its truth."""
+def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, keep_angles: bool = False) -> dict:
+    """Track one take with the core tracker (stage timings kept) and score it against its truth.
+
+    With ``keep_angles`` the row also holds "angles": the tracked clinical angles, name -> (F,) degrees.
+    """
     import bpy
 
     from drapecap.cli.evaluate import STAGES, evaluate_poses
@@ -59,8 +62,11 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True) 
               flush=True)
     wall = time.perf_counter() - t0
     session.close()
-    out = evaluate_poses(session.subject, [r.frame for r in results], np.array([r.pose for r in results]),
-                         spec["truth_angles"])
+    poses = np.array([r.pose for r in results])
+    out = evaluate_poses(session.subject, [r.frame for r in results], poses, spec["truth_angles"])
+    if keep_angles:
+        from drapecap.core.tracker.metrics import chain_angles_deg
+        out["angles"] = chain_angles_deg(session.subject, poses)
     out["iou"] = float(np.nanmean([r.iou for r in results]))
     out["frames"] = len(results)
     out["wall_s_per_frame"] = wall / max(1, len(results))

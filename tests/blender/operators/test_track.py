@@ -118,6 +118,38 @@ class TestTrackOperator:
         assert all(v == [a] for v in keys_by_curve(arm).values())
 
 
+def tracked_angles(take, **track_args) -> dict[str, np.ndarray]:
+    """Track ``take`` with the operator and read the clinical angles back from the keyed armature."""
+    spec, a, b = prepared(take)
+    arm = bpy.data.objects[spec["armature"]]
+    assert bpy.ops.drapecap.track(armature=spec["armature"], body=spec["body"], **track_args) == {"FINISHED"}
+    subject, _ = load_subject(arm)
+    return chain_angles_deg(subject, np.array([read_chain_pose(arm, subject, frame=f) for f in range(a, b + 1)]))
+
+
+@pytest.fixture(scope="module")
+def original_angles(walk_take):
+    return tracked_angles(walk_take, icp_iterations=3)
+
+
+class TestRigVariants:
+    """The same take with the rig renamed (Mixamo, Rigify) or its knees rolled to bend about local Z."""
+
+    @pytest.mark.parametrize("variant", ["mixamo", "rigify", "knee_z"])
+    def test_same_angles_as_the_original_rig(self, walk_take, original_angles, variant, tmp_path):
+        from drapecap.sample_scenes.rig_variants import make_variant_take
+
+        vtake = make_variant_take(walk_take, tmp_path / variant, variant)
+        spec, _, _ = prepared(vtake)
+        names = bpy.data.objects[spec["armature"]].data.bones.keys()
+        assert ("mixamorig:LeftLeg" in names) == (variant == "mixamo")
+        assert ("DEF-shin.L" in names) == (variant == "rigify")
+        angles = tracked_angles(vtake, icp_iterations=3)
+        worst = max(float(np.abs(angles[k] - original_angles[k]).max()) for k in original_angles)
+        print(f"{variant}: worst angle difference from the original rig {worst:.2e} deg")
+        assert worst < 1e-3
+
+
 class TestTrackBadInput:
     def test_footage_shorter_than_range(self, walk_take):
         spec, a, b = prepared(walk_take)
