@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .blender_session import log, new_scene, run_operator, save_blend
+from .track import skirt_cache_path
 
 STEPS_FILE = ".steps.json"
 
@@ -92,13 +93,6 @@ def call_operator(idname: str, **candidates: Any) -> list[str]:
     return sorted(set(candidates) - accepted)
 
 
-def skirt_cache_name(skirt: str) -> str:
-    """The skirt's point cache beside tracked.blend, as ``drapecap track`` names it: ``tracked.<skirt>.pc2``."""
-    import bpy
-
-    return f"tracked.{bpy.path.clean_name(skirt)}.pc2"
-
-
 def _unused_note(unused: list[str]) -> str | None:
     return f"the operator has no {', '.join(unused)} option (not passed)" if unused else None
 
@@ -118,7 +112,7 @@ def _track(job: TakeJob) -> str | None:
     if s["icp_iterations"]:
         options["icp_iterations"] = s["icp_iterations"]
     if job.skirt:
-        options.update(skirt=job.skirt, cache_path=str(job.out / skirt_cache_name(job.skirt)))
+        options.update(skirt=job.skirt, cache_path=str(skirt_cache_path(job.out / "tracked.blend", job.skirt)))
     start = time.perf_counter()
     unused = call_operator("drapecap.track", **options)
     job.seconds_per_frame = (time.perf_counter() - start) / (b - a + 1)

@@ -37,3 +37,28 @@ def scene_snapshot() -> dict:
         "fps": (bpy.context.scene.render.fps, bpy.context.scene.render.fps_base),
         "resolution": (bpy.context.scene.render.resolution_x, bpy.context.scene.render.resolution_y),
     }
+
+
+def keyed_walk(scene, n: int, tracked=None, body: bool = False, confidence=lambda f: 0.5 + 0.01 * f,
+               error: float | None = None) -> bpy.types.Object:
+    """The generator's armature (with its skinned body if ``body``) keyed with the procedural walk on frames
+    1..n at 60 fps; on the ``tracked`` frames (default: all) the confidence ``confidence(f)`` is keyed, and the
+    silhouette error ``error`` when given."""
+    from drapecap.operators.track import PROP_CONFIDENCE, PROP_ERROR
+    from drapecap.sample_scenes.animate import keyframe_motion
+    from drapecap.sample_scenes.anthropometry import Anthropometry
+    from drapecap.sample_scenes.motions import walk
+    from drapecap.sample_scenes.subject import build_armature, build_subject
+
+    scene.render.fps, scene.render.fps_base = 60, 1.0
+    scene.frame_start, scene.frame_end = 1, n
+    shape = Anthropometry()
+    arm = build_subject(shape, None, scene.collection).armature if body else build_armature(shape, scene.collection)
+    keyframe_motion(arm, walk(n, shape), 1)
+    for f in tracked if tracked is not None else range(1, n + 1):
+        arm[PROP_CONFIDENCE] = confidence(f)
+        arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=f)
+        if error is not None:
+            arm[PROP_ERROR] = error
+            arm.keyframe_insert(f'["{PROP_ERROR}"]', frame=f)
+    return arm

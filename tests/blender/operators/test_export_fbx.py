@@ -8,28 +8,15 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 from drapecap.operators.results import action_fcurves  # noqa: E402
-from drapecap.operators.track import PROP_CONFIDENCE  # noqa: E402
+
+from ..conftest import keyed_walk as shared_keyed_walk  # noqa: E402
 
 FIRST = 1
 
 
 def keyed_walk(scene, n: int, tracked: range | None = None, body: bool = False) -> bpy.types.Object:
-    """The generator's armature (with its skinned body if ``body``) keyed with the procedural walk on
-    frames 1..n at 60 fps; confidence keys (the tracked frames) on ``tracked`` (default: every frame)."""
-    from drapecap.sample_scenes.animate import keyframe_motion
-    from drapecap.sample_scenes.anthropometry import Anthropometry
-    from drapecap.sample_scenes.motions import walk
-    from drapecap.sample_scenes.subject import build_armature, build_subject
-
-    scene.render.fps, scene.render.fps_base = 60, 1.0
-    scene.frame_start, scene.frame_end = FIRST, FIRST + n - 1
-    shape = Anthropometry()
-    arm = build_subject(shape, None, scene.collection).armature if body else build_armature(shape, scene.collection)
-    keyframe_motion(arm, walk(n, shape), FIRST)
-    for f in tracked if tracked is not None else range(FIRST, FIRST + n):
-        arm[PROP_CONFIDENCE] = 0.9
-        arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=f)
-    return arm
+    """The walk keyed on frames 1..n (with the skinned body if ``body``); confidence 0.9 on ``tracked``."""
+    return shared_keyed_walk(scene, n, tracked=tracked, body=body, confidence=lambda f: 0.9)
 
 
 def knee_flexion(arm, frames) -> np.ndarray:

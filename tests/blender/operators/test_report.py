@@ -11,30 +11,16 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 from drapecap.core.take import read_angles_csv, write_angles_csv  # noqa: E402
-from drapecap.operators.track import PROP_CONFIDENCE, PROP_ERROR  # noqa: E402
+
+from ..conftest import keyed_walk as shared_keyed_walk  # noqa: E402
 
 FILES = ["angles.png", "report.md", "report.json"]
 
 
 def keyed_walk(scene, n: int) -> bpy.types.Object:
-    """The generator's armature keyed with the walk on frames 1..n at 60 fps; confidence 0.5 + 0.01 f and
-    silhouette error 0.2 keyed on every frame but 4 (frame 4 not tracked)."""
-    from drapecap.sample_scenes.animate import keyframe_motion
-    from drapecap.sample_scenes.anthropometry import Anthropometry
-    from drapecap.sample_scenes.motions import walk
-    from drapecap.sample_scenes.subject import build_armature
-
-    scene.render.fps, scene.render.fps_base = 60, 1.0
-    scene.frame_start, scene.frame_end = 1, n
-    shape = Anthropometry()
-    arm = build_armature(shape, scene.collection)
-    keyframe_motion(arm, walk(n, shape), 1)
-    for f in range(1, n + 1):
-        if f != 4:
-            arm[PROP_CONFIDENCE], arm[PROP_ERROR] = 0.5 + 0.01 * f, 0.2
-            arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=f)
-            arm.keyframe_insert(f'["{PROP_ERROR}"]', frame=f)
-    return arm
+    """The walk keyed on frames 1..n; confidence 0.5 + 0.01 f and silhouette error 0.2 keyed on every frame
+    but 4 (frame 4 not tracked)."""
+    return shared_keyed_walk(scene, n, tracked=[f for f in range(1, n + 1) if f != 4], error=0.2)
 
 
 class TestExportReport:

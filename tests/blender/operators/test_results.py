@@ -14,25 +14,14 @@ from drapecap.operators.results import action_fcurves, tracked_frames  # noqa: E
 from drapecap.operators.rig_data import load_subject, read_chain_pose  # noqa: E402
 from drapecap.operators.track import PROP_CONFIDENCE  # noqa: E402
 
+from ..conftest import keyed_walk as shared_keyed_walk  # noqa: E402
+
 FIRST, N = 1, 40  # a 40-frame walk keyed on frames 1..40 at 60 fps
 
 
 def keyed_walk(scene, n: int = N) -> bpy.types.Object:
     """The generator's armature keyed with the procedural walk, with a confidence key on every frame."""
-    from drapecap.sample_scenes.animate import keyframe_motion
-    from drapecap.sample_scenes.anthropometry import Anthropometry
-    from drapecap.sample_scenes.motions import walk
-    from drapecap.sample_scenes.subject import build_armature
-
-    scene.render.fps, scene.render.fps_base = 60, 1.0
-    scene.frame_start, scene.frame_end = FIRST, FIRST + n - 1
-    body = Anthropometry()
-    arm = build_armature(body, scene.collection)
-    keyframe_motion(arm, walk(n, body), FIRST)
-    for f in range(FIRST, FIRST + n):
-        arm[PROP_CONFIDENCE] = 0.5 + 0.01 * f
-        arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=f)
-    return arm
+    return shared_keyed_walk(scene, n)
 
 
 def curve_keys(obj) -> dict[str, np.ndarray]:
