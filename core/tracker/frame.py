@@ -24,6 +24,7 @@ from ..pose.solver import TemporalPrior, solve_pose
 from ..cloth import Wind
 from . import views
 from .model import BodyModel, PosedModel
+from .pelvis_tilt import tilted
 from .skirt_model import ClothState
 from .result import FrameResult
 from .settings import TrackerSettings
@@ -179,6 +180,9 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
         # the wind is searched with the pose fixed, then the next alternation fits the pose with it
         if model.skirt is not None and settings.wind_search_rounds > 0 and (k < outer - 1 or outer == 1):
             posed, ious = estimate_wind(model, cameras, targets, posed, ious, settings, timer)
+        if model.skirt is not None and settings.tilt_search_deg > 0:
+            posed, ious, it = search_pelvis_tilt(model, cameras, targets, posed, ious, prior, settings, timer)
+            iterations += it
     error = silhouette_error(ious)
     tried = 0
     if settings.samples > 1 and error > settings.resample_error:
@@ -229,6 +233,41 @@ def estimate_wind(model: BodyModel, cameras, targets, posed: PosedModel, ious: n
         else:
             turn, step = turn / 2, step / 2
     return best, best_ious
+
+
+def search_pelvis_tilt(model: BodyModel, cameras, targets, posed: PosedModel, ious: np.ndarray, prior,
+                       settings: TrackerSettings, timer: StageTimer) -> tuple[PosedModel, np.ndarray, int]:
+    """Pelvis tilt with both hips compensating (core.tracker.pelvis_tilt), searched with the silhouette error.
+
+    Each round tries the tilt by +-``tilt_search_deg`` (halving when neither is better); a better one is
+    refitted from and kept when the fit's error is lower still. Returns (model, ious, solver iterations).
+    """
+    best, best_ious = posed, ious
+    best_err = silhouette_error(ious)
+    step, iterations = settings.tilt_search_deg, 0
+    for _ in range(settings.tilt_search_rounds):
+        improved = False
+        for sign in (1.0, -1.0):
+            x = tilted(model.chain, best.x, sign * step)
+            if x is None:
+                return best, best_ious, iterations
+            x = model.chain.clamp(x)
+            trial = pose_model(model, x, best.cloth, timer)
+            trial_ious = silhouette_ious(model, cameras, targets, trial, timer)
+            trial_err = silhouette_error(trial_ious)
+            if trial_err >= best_err - settings.wind_min_gain:
+                continue
+            best, best_ious, best_err, improved = trial, trial_ious, trial_err, True
+            if settings.tilt_refit:
+                fitted, it = fit_to_targets(model, cameras, targets, x, prior, settings, timer, best.cloth)
+                iterations += it
+                fitted_ious = silhouette_ious(model, cameras, targets, fitted, timer)
+                if silhouette_error(fitted_ious) < best_err:
+                    best, best_ious, best_err = fitted, fitted_ious, silhouette_error(fitted_ious)
+            break
+        if not improved:
+            step /= 2
+    return best, best_ious, iterations
 
 
 def wind_from(heading_deg: float, force_deg: float) -> Wind | None:

@@ -39,12 +39,18 @@ class TrackerSettings:
         initial_stride_deg: hip flexion of the strides (one leg forward, the other back) tried at every heading.
         search_height_px: the first frame's search runs on images downscaled to about this height (never
             upscaled); the best few guesses are refined at full size.
+        consistent_first_masks: the first frame's plate differences are kept only where the next
+            ``first_vote_frames`` frames and the other views' visual hull (voxels of ``hull_voxel_m``) confirm
+            them (removes transient occluders and clutter; core.tracker.consistent_masks).
         initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
             start poses at the two best headings.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
             kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims).
         wind_search_rounds: rounds of the wind search after each pose fit when the model has a skirt (0: no
             wind); wind_turn_deg / wind_force_step_deg: its initial direction and force steps, degrees.
+        tilt_search_deg, tilt_search_rounds: with a skirt, the pelvis tilt (both hips compensating, so the
+            legs stay) searched after each fit with the silhouette error: first step in degrees (halved when
+            nothing improves) and rounds (core.tracker.pelvis_tilt); 0 degrees: no search.
         lost_iou: a view is counted as lost below this IoU (reported, not fatal).
         seed: seed of the sampling (same seed, same result).
     """
@@ -72,6 +78,9 @@ class TrackerSettings:
     headings: tuple[float, ...] = tuple(range(0, 360, 30))
     initial_stride_deg: float = 20.0
     search_height_px: int = 240
+    consistent_first_masks: bool = True
+    first_vote_frames: int = 2
+    hull_voxel_m: float = 0.03
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
     skirt_weight: float = 1.0
@@ -80,5 +89,8 @@ class TrackerSettings:
     wind_force_step_deg: float = 10.0
     wind_max_force_deg: float = 45.0
     wind_min_gain: float = 1e-6
+    tilt_search_deg: float = 8.0
+    tilt_search_rounds: int = 3
+    tilt_refit: bool = True
     lost_iou: float = 0.6
     seed: int = 0

@@ -16,6 +16,7 @@ import numpy as np
 from ..camera import Camera
 from ..jobs import CancelRequested, Pending
 from .frame import StageTimer, fit_to_targets, neutral_prior, pose_model, silhouette_error, silhouette_ious, track_frame
+from .consistent_masks import hull_masks, temporal_vote
 from .initialise import heading_candidates, silhouette_centre
 from .model import BodyModel
 from .result import FrameResult
@@ -58,7 +59,8 @@ def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequ
 
 def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                       plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
-                      timer: StageTimer) -> Generator[None, None, list[np.ndarray]]:
+                      timer: StageTimer, later_images: Sequence[Sequence[np.ndarray | None]] = ()
+                      ) -> Generator[None, None, list[np.ndarray]]:
     """First-frame pose guesses, yielding None after every fit (so a caller can show progress or stop)
     and returning the list; returns the best fit and the best fit turned by 180 deg about the vertical,
     the better one first. A subject standing straight looks much the same from behind (only the feet and
@@ -68,9 +70,11 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
     the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
     flexions; the best few are refined at full resolution.
+
+    The plate differences are first made consistent (core.tracker.consistent_masks): confirmed by the next
+    frames' (``later_images``, one image list per frame) and by the other views' visual hull.
     """
-    masks = [views.foreground_mask(img, plates[i] if plates is not None else None)
-             if img is not None else None for i, img in enumerate(images)]
+    masks = consistent_first_masks(cameras, images, plates, later_images, settings)
     usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
     if len(usable) < 2:
         raise TrackingError(f"the subject is visible in {len(usable)} camera(s) on the first frame; "
@@ -123,6 +127,22 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     turn[2] = np.pi
     turned = solve(model.chain.retract(best, turn))
     return sorted([best, turned], key=error)
+
+
+def consistent_first_masks(cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
+                           plates: Sequence[np.ndarray | None] | None,
+                           later_images: Sequence[Sequence[np.ndarray | None]], settings: TrackerSettings
+                           ) -> list[np.ndarray | None]:
+    """The first frame's plate differences, kept where the next frames and the other views confirm them."""
+    def differences(imgs):
+        return [views.foreground_mask(img, plates[i] if plates is not None else None)
+                if img is not None else None for i, img in enumerate(imgs)]
+
+    masks = differences(images)
+    if not settings.consistent_first_masks:
+        return masks
+    masks = temporal_vote(masks, [differences(imgs) for imgs in later_images])
+    return hull_masks(cameras, masks, voxel=settings.hull_voxel_m)
 
 
 def _placed_centre(model: BodyModel, cameras: Sequence[Camera], centre: np.ndarray, timer: StageTimer) -> np.ndarray:
@@ -261,7 +281,8 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                 if start_pose is not None:
                     starts = [start_pose.copy()]
                 else:
-                    search = search_candidates(model, cameras, images, plates, settings, timer)
+                    later = [list(read_images(f)) for f in frames[1:1 + settings.first_vote_frames]]
+                    search = search_candidates(model, cameras, images, plates, settings, timer, later)
                     starts = yield from _ticks(search, frame, report_pending)
                 hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
                               for x in starts]

@@ -104,8 +104,9 @@ class TestTrackCancel:
         truth = walk_poses(model, 4)
         frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
         # decide only after 4 frames: the first frames are pending
+        # (the first frame's masks are confirmed by one later frame: frame 2 in both runs compared below)
         settings = TrackerSettings(segment=False, icp_iterations=3, start_min_frames=4, start_max_frames=4,
-                                   samples=0)
+                                   samples=0, first_vote_frames=1)
         gen = track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates, report_pending=True)
         seen = []
         while not seen or seen[-1].step < 2:

@@ -1,0 +1,55 @@
+"""The pelvis-tilt search: a skirt hides the pelvis, so tilting it while both hips flex the other way
+leaves the visible legs where they are; only the skirt hanging from the waistband shows the difference.
+
+The rim-to-contour fit drifts along that direction (the draped skirt is only an approximation of the cloth),
+so after each frame's fit the tilt is searched with the silhouette error (as the wind is), and a better
+tilt is refitted from.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kinematics.chain import KinematicChain
+from ..kinematics.twist import exp_so3
+
+
+def tilt_dofs(chain: KinematicChain) -> tuple[np.ndarray, list[int], list[float]] | None:
+    """(rest world axis (3,), the hips' flexion DoF indices, their signs along that axis) or None.
+
+    The hips are the root's children with three DoFs; their first DoF (applied first in the pelvis frame)
+    must be parallel to one axis for a tilt to be compensated exactly.
+    """
+    root = chain.names[0]
+    hips = [i for i, j in enumerate(chain.joints) if j.parent == root and len(j.axes) == 3]
+    if len(hips) != 2:
+        return None
+    first = [int(np.flatnonzero(chain.dof_joint == h)[0]) for h in hips]
+    axis = chain.dof_axes[first[0]] / np.linalg.norm(chain.dof_axes[first[0]])
+    signs = [float(np.dot(chain.dof_axes[d], axis)) for d in first]
+    if min(abs(s) for s in signs) < 0.999:
+        return None
+    return axis, [6 + d for d in first], [float(np.sign(s)) for s in signs]
+
+
+def tilted(chain: KinematicChain, x: np.ndarray, degrees: float) -> np.ndarray | None:
+    """(P,) pose ``x`` with the pelvis turned by ``degrees`` about the hips' flexion axis through the hip
+    centre and both hip flexions turned back: the thighs keep their world position and direction.
+    None when the chain has no such pair of hips."""
+    dofs = tilt_dofs(chain)
+    if dofs is None:
+        return None
+    axis, idx, signs = dofs
+    fk = chain.forward(x)
+    hips = [chain.dof_joint[i - 6] for i in idx]
+    centre = fk.joint_positions[hips].mean(axis=0)
+    pivot = fk.joint_positions[0]
+    a = np.deg2rad(degrees)
+    R = exp_so3(a * (fk.root[:3, :3] @ axis))
+    delta = np.zeros(chain.layout.size)
+    delta[:3] = a * (fk.root[:3, :3] @ axis)
+    delta[3:6] = (R - np.eye(3)) @ (pivot - centre)  # retract turns about the root joint; move it to the hips
+    out = chain.retract(x, delta)
+    for i, s in zip(idx, signs):
+        out[i] -= s * a
+    return out
