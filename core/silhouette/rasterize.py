@@ -2,13 +2,12 @@
 
 Triangles with any vertex at depth <= ``near`` (behind or crossing the camera plane) are dropped rather
 than clipped, so a mesh that reaches behind the camera loses those triangles from its silhouette.
-Vertices are projected with lens distortion and each triangle is filled with straight edges
-(cv2.fillConvexPoly, 4 fractional bits), which is exact for pinhole cameras and accurate to the
-distortion's curvature over one triangle otherwise. Pixel centres are on integers (OpenCV); a pixel is
-inside when its centre is inside the union of the triangles. cv2 fills every pixel whose centre lies in
-the polygon grown by half a pixel along x and y (a 0.5 px outward bias, +1 % area at r = 100 px), so
-triangles are filled on a 2x grid and a pixel is kept when all four of its sub-pixels are filled,
-which reproduces the centre rule exactly for axis-aligned edges and to ~0.1 px otherwise.
+Vertices are projected with lens distortion and each triangle is filled with straight edges, which is
+exact for pinhole cameras and accurate to the distortion's curvature over one triangle otherwise. Pixel
+centres are on integers (OpenCV); a pixel is inside when its centre is inside (or on the edge of) one of
+the triangles, tested exactly with edge functions, one run of pixels per triangle row. (cv2.fillConvexPoly, used before, fills every pixel
+whose centre lies in the polygon grown by half a pixel, a 0.5 px outward bias, and costs one call per
+triangle.)
 """
 
 from __future__ import annotations
@@ -18,8 +17,6 @@ import numpy as np
 
 from ..camera import Camera
 
-_SHIFT = 4
-_LIMIT = 1 << 20  # |pixel coordinate| clamp keeping shifted int32 coordinates valid
 
 
 def validate_vertices(vertices: np.ndarray, what: str = "mesh") -> np.ndarray:
@@ -49,27 +46,82 @@ def faces_in_front(faces: np.ndarray, depth: np.ndarray, near: float) -> np.ndar
 
 
 def fill_triangles(uv: np.ndarray, faces: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """(H, W) bool union of the (M, 3) triangles over (N, 2) pixel vertices; ``size`` = (w, h)."""
+    """(H, W) bool union of the (M, 3) triangles over (N, 2) pixel vertices; ``size`` = (w, h).
+
+    A pixel is inside when its centre (integer coordinates) is inside or on the edge of a triangle. Each
+    triangle's pixel rows are cut analytically by its three edge functions into one run of pixels; the
+    runs of all triangles are summed as +1 / -1 steps and integrated along the rows (vectorised over the
+    triangles, grouped by their number of rows).
+    """
     w, h = size
     out = np.zeros((h, w), bool)
     if not len(faces):
         return out
-    tri = uv[faces]                                           # (M, 3, 2)
-    lo, hi = tri.min(axis=1), tri.max(axis=1)
-    on = (hi[:, 0] >= -0.5) & (lo[:, 0] <= w - 0.5) & (hi[:, 1] >= -0.5) & (lo[:, 1] <= h - 0.5)
-    if not on.any():
+    tri = np.asarray(uv, np.float64)[np.asarray(faces)]                 # (M, 3, 2)
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    with np.errstate(invalid="ignore"):
+        lo, hi = tri.min(axis=1), tri.max(axis=1)
+        v0 = np.maximum(np.ceil(lo[:, 1]), 0.0)
+        v1 = np.minimum(np.floor(hi[:, 1]), h - 1.0)
+        ok = np.isfinite(area) & (area != 0) & (v1 >= v0) & (hi[:, 0] >= 0) & (lo[:, 0] <= w - 1)
+    if not ok.any():
         return out
-    # canvas = pixel box of the on-screen triangles; full-res pixel centre x -> 2x grid centre 2x + 0.5
-    x0 = max(0, int(np.floor(lo[on, 0].min())))
-    y0 = max(0, int(np.floor(lo[on, 1].min())))
-    x1 = min(w, int(np.ceil(hi[on, 0].max())) + 1)
-    y1 = min(h, int(np.ceil(hi[on, 1].max())) + 1)
-    img = np.zeros((2 * (y1 - y0), 2 * (x1 - x0)), np.uint8)
-    sub = 2.0 * (np.clip(tri[on], -_LIMIT, _LIMIT) - (x0, y0)) + 0.5
-    for p in np.round(sub * (1 << _SHIFT)).astype(np.int32):
-        cv2.fillConvexPoly(img, p, 1, cv2.LINE_8, _SHIFT)
-    out[y0:y1, x0:x1] = (img[0::2, 0::2] & img[0::2, 1::2] & img[1::2, 0::2] & img[1::2, 1::2]).astype(bool)
+    tri, area, v0, v1 = tri[ok], area[ok], v0[ok], v1[ok]
+    swap = area < 0  # make every triangle counter-clockwise in (u, v) so inside = all edge functions >= 0
+    tri[swap, 1], tri[swap, 2] = tri[swap, 2].copy(), tri[swap, 1].copy()
+    rows = (v1 - v0 + 1).astype(np.intp)
+    # canvas: the pixel box of the triangles; runs are +1 / -1 steps on it, integrated along its rows
+    x0 = int(max(0.0, np.floor(tri[:, :, 0].min())))
+    x1 = int(min(w - 1.0, np.ceil(tri[:, :, 0].max())))
+    y0, y1 = int(v0.min()), int(v1.max())
+    cw = x1 - x0 + 2
+    starts, ends = [], []
+    smaller = 0
+    for size_class in _ROW_CLASSES + (int(rows.max()),):
+        sel = np.flatnonzero((rows > smaller) & (rows <= size_class))
+        smaller = max(smaller, size_class)
+        step = max(1, _CHUNK // size_class)
+        for k in range(0, len(sel), step):
+            i = sel[k:k + step]
+            s, e = _runs(tri[i], v0[i], v1[i], size_class, x0, x1, y0, cw)
+            starts.append(s)
+            ends.append(e)
+    n = (y1 - y0 + 1) * cw
+    steps = np.bincount(np.concatenate(starts), minlength=n) - np.bincount(np.concatenate(ends), minlength=n)
+    out[y0:y1 + 1, x0:x1 + 1] = np.cumsum(steps.reshape(-1, cw), axis=1)[:, :cw - 1] > 0
     return out
+
+
+_ROW_CLASSES = (2, 4, 8, 16, 32, 64)  # row-count classes of the vectorised fill
+_CHUNK = 1 << 18  # triangle rows per numpy pass
+
+
+def _runs(tri: np.ndarray, v0: np.ndarray, v1: np.ndarray, n_rows: int, x0: int, x1: int, y0: int, cw: int
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """Flat canvas indices (rows of ``cw``, from pixel (x0, y0)) where the pixel runs of the (n, 3, 2)
+    counter-clockwise triangles' rows v0..v1 (at most ``n_rows`` each) start, and one past where they end."""
+    V = v0[:, None] + np.arange(n_rows, dtype=np.float64)[None, :]       # (n, rows) pixel-centre rows
+    live = V <= v1[:, None]
+    left = np.full(V.shape, -np.inf)
+    right = np.full(V.shape, np.inf)
+    for e in range(3):
+        p, q = tri[:, e], tri[:, (e + 1) % 3]
+        ex, ey = (q[:, 0] - p[:, 0])[:, None], (q[:, 1] - p[:, 1])[:, None]
+        # inside this edge: ex (V - py) - ey (u - px) >= 0, linear in u
+        A = ex * (V - p[:, 1, None]) + ey * p[:, 0, None]
+        tol = 1e-9 * (np.abs(ex) + np.abs(ey))  # pixel centres on a shared edge stay inside one side
+        with np.errstate(divide="ignore", invalid="ignore"):
+            bound = A / ey
+            slack = tol / np.abs(ey)
+        left = np.where(ey < 0, np.maximum(left, bound - slack), left)
+        right = np.where(ey > 0, np.minimum(right, bound + slack), right)
+        live &= (ey != 0) | (A >= -tol)
+    us = np.maximum(np.ceil(left), x0)
+    ue = np.minimum(np.floor(right), x1)
+    live &= us <= ue
+    row = (V[live].astype(np.intp) - y0) * cw - x0
+    return row + us[live].astype(np.intp), row + ue[live].astype(np.intp) + 1
 
 
 def mask_contours(mask: np.ndarray) -> list[np.ndarray]:

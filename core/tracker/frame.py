@@ -151,6 +151,9 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
                 targets.append(None)
                 continue
             plate = plates[ci] if plates is not None else None
+            if views.broken_view(image, plate, settings.broken_view_fraction):
+                targets.append(None)
+                continue
             targets.append(views.segment_view(image, priors[ci], plate, settings))
     return targets
 
@@ -185,7 +188,7 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
             iterations += it
     error = silhouette_error(ious)
     tried = 0
-    if settings.samples > 1 and error > settings.resample_error:
+    if settings.samples > 1 and error > settings.resample_error and any(t is not None for t in targets):
         posed, error, ious, it, tried = resample(model, cameras, targets, posed, prior, settings, timer)
         iterations += it
     timer.seconds["total"] = time.perf_counter() - t0

@@ -50,7 +50,13 @@ class TrackerSettings:
             wind); wind_turn_deg / wind_force_step_deg: its initial direction and force steps, degrees.
         tilt_search_deg, tilt_search_rounds: with a skirt, the pelvis tilt (both hips compensating, so the
             legs stay) searched after each fit with the silhouette error: first step in degrees (halved when
-            nothing improves) and rounds (core.tracker.pelvis_tilt); 0 degrees: no search.
+            nothing improves) and rounds (core.tracker.pelvis_tilt); 0 degrees: no search. ``tilt_refit``: refit
+            the pose from a better tilt (measured on the knee-up from the true pose, frames 76-92: hip
+            flexion 4.54 deg without the search, 2.70 with it, 2.10 refitting but knee 1.06 vs 0.70 and
+            slower, so off by default).
+        broken_view_fraction: a view whose image differs from its clean plate over more than this share
+            (after a 5x5 median) is not used on that frame (a broken grab, a flash); a frame without any
+            usable view keeps its predicted pose with silhouette error 1.
         lost_iou: a view is counted as lost below this IoU (reported, not fatal).
         seed: seed of the sampling (same seed, same result).
     """
@@ -91,6 +97,7 @@ class TrackerSettings:
     wind_min_gain: float = 1e-6
     tilt_search_deg: float = 8.0
     tilt_search_rounds: int = 3
-    tilt_refit: bool = True
+    tilt_refit: bool = False
+    broken_view_fraction: float = 0.5
     lost_iou: float = 0.6
     seed: int = 0

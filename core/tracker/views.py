@@ -85,6 +85,16 @@ def segment_view(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | 
     return target_from_mask(mask)
 
 
+def broken_view(image: np.ndarray, plate: np.ndarray | None, fraction: float, threshold: float = 18.0) -> bool:
+    """Whether more than ``fraction`` of the image differs from the clean plate (a broken grab, a flash, a
+    covered lens): such a view tells nothing about the subject. False without a plate."""
+    if plate is None or fraction >= 1.0:
+        return False
+    diff = np.abs(image.astype(np.int16) - plate.astype(np.int16)).max(axis=2)
+    # 25 % impulse noise alone changes a quarter of the pixels: judge on the median-filtered difference
+    return float((cv2.medianBlur(diff.astype(np.uint8), 5) > threshold).mean()) > fraction
+
+
 def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: float = 18.0,
                     min_blob_fraction: float = 0.05) -> np.ndarray | None:
     """(H, W) bool pixels that differ from the clean plate by more than ``threshold`` in some channel,

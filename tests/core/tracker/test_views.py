@@ -1,0 +1,35 @@
+"""core/tracker/views.py: which views are too broken to use."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drapecap.core.tracker.views import broken_view
+
+from .capsule_scene import backgrounds, ring_cameras
+
+
+class TestBrokenView:
+    def plate(self):
+        return backgrounds(ring_cameras())[0]
+
+    def test_the_plate_itself_is_fine(self):
+        p = self.plate()
+        assert not broken_view(p, p, 0.5)
+
+    def test_a_subject_and_impulse_noise_are_fine(self):
+        p = self.plate()
+        img = p.copy()
+        img[60:200, 120:180] = [200, 40, 40]  # a subject: 11 % of the image
+        rng = np.random.default_rng(0)
+        idx = rng.random(img.shape[:2]) < 0.25
+        img[idx] = rng.integers(0, 256, (int(idx.sum()), 3))
+        assert not broken_view(img, p, 0.5)
+
+    def test_a_covered_lens_is_broken(self):
+        p = self.plate()
+        assert broken_view(np.zeros_like(p), p, 0.5)
+        assert broken_view(np.full_like(p, 255), p, 0.5)
+
+    def test_without_a_plate_nothing_is_judged(self):
+        assert not broken_view(np.zeros((10, 10, 3), np.uint8), None, 0.5)
