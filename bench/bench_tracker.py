@@ -18,6 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+STEADY_AFTER = 5
+
+
 def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool, cache: Path, noise: str | None,
              distortion: bool) -> list[Path]:
     from drapecap.sample_scenes.generate import TakeSettings, generate_take
@@ -72,6 +75,10 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, 
     out["wall_s_per_frame"] = wall / max(1, len(results))
     for stage in STAGES:
         out[f"t_{stage}"] = float(np.mean([r.timings.get(stage, 0.0) for r in results]))
+    # the first frame carries the automatic search; "steady" is the per-frame time once tracking runs
+    out["first_frame_s"] = float(results[0].timings.get("total", 0.0)) if results else float("nan")
+    steady = [r.timings.get("total", 0.0) for r in results[STEADY_AFTER:]]
+    out["steady_s_per_frame"] = float(np.mean(steady)) if steady else float("nan")
     if skirt_truth is not None:
         out.update(skirt_errors(results, *skirt_truth))
     return out
@@ -151,6 +158,9 @@ def main(argv=None) -> int:
 
     print()
     print_table(rows)
+    print(f"\n| take | first frame (s) | steady s/frame (frames after the first {STEADY_AFTER}) |\n|---|---|---|")
+    for name, r in rows.items():
+        print(f"| {name} | {r['first_frame_s']:.1f} | {r['steady_s_per_frame']:.2f} |")
     return 0
 
 
