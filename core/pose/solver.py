@@ -94,6 +94,35 @@ class TemporalPrior:
 
     pose: np.ndarray
     weights: np.ndarray
+    tilt: "TiltPrior | None" = None
+
+
+@dataclass
+class TiltPrior:
+    """Weak pull of the root's tilt about one of its own axes towards a value (e.g. the pelvis upright).
+
+    Attributes:
+        axis: (3,) the root's axis in rest world coordinates (the pelvis' medio-lateral axis).
+        up: (3,) world up.
+        target: tilt to pull towards, rad (0 = as in the rest pose).
+        weight: weight of the squared tilt difference, in the data cost's units per rad^2.
+    """
+
+    axis: np.ndarray
+    up: np.ndarray
+    target: float
+    weight: float
+
+
+def root_tilt(R: np.ndarray, axis: np.ndarray, up: np.ndarray) -> tuple[float, np.ndarray]:
+    """(tilt rad, (3,) posed axis): the angle about the posed ``axis`` (R axis) from world ``up`` to the
+    root's own up (R up), both projected onto the plane normal to that axis; 0 in the rest pose."""
+    lat = R @ axis
+    lat = lat / np.linalg.norm(lat)
+    u = R @ up
+    w = up - np.dot(up, lat) * lat
+    u = u - np.dot(u, lat) * lat
+    return float(np.arctan2(np.dot(np.cross(w, u), lat), np.dot(w, u))), lat
 
 
 @dataclass
@@ -178,6 +207,9 @@ def solve_pose(model: PointModel, corr: LineCorrespondences, x0: ArrayLike, opti
         cost = float(np.sum(s**2 * d2))
         if prior is not None:
             cost += float(np.sum(prior_w * chain.local(prior_pose, xv) ** 2))
+            if prior.tilt is not None:
+                t = prior.tilt
+                cost += t.weight * (root_tilt(fk.root[:3, :3], t.axis, t.up)[0] - t.target) ** 2
         rms = float(np.sqrt(np.mean(d2))) if len(d2) else 0.0
         return cost, rms, fk
 
@@ -196,7 +228,8 @@ def solve_pose(model: PointModel, corr: LineCorrespondences, x0: ArrayLike, opti
     for it in range(opt.max_iterations):
         sol.iterations = it + 1
         S, s = _linear_system(model, fk, corr, sw_data if scale is None else sw_data * scale,
-                              prior_pose if prior is not None else None, prior_w if prior is not None else None, x)
+                              prior_pose if prior is not None else None, prior_w if prior is not None else None, x,
+                              prior.tilt if prior is not None else None)
         H = S.T @ S
         g = S.T @ s
         diag = np.diag(H).copy()
@@ -238,8 +271,8 @@ def solve_pose(model: PointModel, corr: LineCorrespondences, x0: ArrayLike, opti
 
 
 def _linear_system(model: PointModel, fk: ChainPose, corr: LineCorrespondences, row_scale: np.ndarray,
-                   prior_pose: np.ndarray | None, prior_w: np.ndarray | None, x: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
+                   prior_pose: np.ndarray | None, prior_w: np.ndarray | None, x: np.ndarray,
+                   tilt: TiltPrior | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Stacked (R, P) matrix S and (R,) right side s; the step minimises |S delta - s|^2."""
     uniq, inverse = np.unique(corr.indices, return_inverse=True)  # a point seen by several cameras
     X, J = model.jacobian(fk, uniq)
@@ -256,6 +289,12 @@ def _linear_system(model: PointModel, fk: ChainPose, corr: LineCorrespondences, 
         keep = sw > 0
         S = np.vstack([S, sw[keep, None] * Jp[keep]])
         s = np.concatenate([s, -sw[keep] * e[keep]])
+    if tilt is not None and tilt.weight > 0:
+        angle, lat = root_tilt(fk.root[:3, :3], tilt.axis, tilt.up)
+        row = np.zeros(x.size)
+        row[:3] = lat  # turning the root by delta[:3] (world axes) changes its tilt by lat . delta[:3]
+        S = np.vstack([S, np.sqrt(tilt.weight) * row[None]])
+        s = np.concatenate([s, [-np.sqrt(tilt.weight) * (angle - tilt.target)]])
     return S, s
 
 

@@ -20,11 +20,11 @@ from ..camera import Camera
 from ..correspondence import mask_iou
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
-from ..pose.solver import TemporalPrior, solve_pose
+from ..pose.solver import TemporalPrior, TiltPrior, solve_pose
 from ..cloth import Wind
 from . import views
 from .model import BodyModel, PosedModel
-from .pelvis_tilt import tilted
+from .pelvis_tilt import tilt_dofs, tilted
 from .skirt_model import ClothState
 from .result import FrameResult
 from .settings import TrackerSettings
@@ -55,6 +55,17 @@ def neutral_prior(model: BodyModel, x: np.ndarray, weight: float) -> TemporalPri
     w = np.zeros(model.chain.layout.size)
     w[6:] = weight
     return TemporalPrior(pose=pose, weights=w)
+
+
+def upright_prior(model: BodyModel, settings: TrackerSettings) -> TiltPrior | None:
+    """With a skirt, a weak pull of the pelvis tilt towards the rig's rest pose (upright): the skirt hides the
+    pelvis, and tilting it with both hips turned back leaves the visible legs in place (core.tracker.pelvis_tilt)."""
+    if model.skirt is None or settings.tilt_prior_weight <= 0:
+        return None
+    dofs = tilt_dofs(model.chain)
+    if dofs is None:
+        return None
+    return TiltPrior(axis=dofs[0], up=np.array([0.0, 0.0, 1.0]), target=0.0, weight=settings.tilt_prior_weight)
 
 
 def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
@@ -169,7 +180,8 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
     weights = prior_weights(model, settings)
     pull = x_pred if prior_pose is None else prior_pose
-    prior = TemporalPrior(pose=pull.copy(), weights=weights) if np.any(weights > 0) else None
+    prior = TemporalPrior(pose=pull.copy(), weights=weights, tilt=upright_prior(model, settings)) \
+        if np.any(weights > 0) else None
     posed = pose_model(model, x_pred, cloth, timer)
     iterations = 0
     targets: list[views.ViewTarget | None] = []

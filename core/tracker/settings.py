@@ -57,6 +57,8 @@ class TrackerSettings:
         broken_view_fraction: a view whose image differs from its clean plate over more than this share
             (after a 5x5 median) is not used on that frame (a broken grab, a flash); a frame without any
             usable view keeps its predicted pose with silhouette error 1.
+        tilt_prior_weight: with a skirt, weight (px^2 per rad^2) of a pull of the pelvis tilt towards the
+            rig's rest pose (upright; core.pose.solver.TiltPrior); 0 = none.
         lost_iou: a view is counted as lost below this IoU (reported, not fatal).
         seed: seed of the sampling (same seed, same result).
     """
@@ -98,6 +100,7 @@ class TrackerSettings:
     tilt_search_deg: float = 8.0
     tilt_search_rounds: int = 3
     tilt_refit: bool = False
+    tilt_prior_weight: float = 0.0
     broken_view_fraction: float = 0.5
     lost_iou: float = 0.6
     seed: int = 0

@@ -53,3 +53,72 @@ class TestTilted:
     def test_zero_is_the_same_pose(self, chain):
         x = walking_pose(chain)
         np.testing.assert_allclose(tilted(chain, x, 0.0), x, atol=1e-12)
+
+
+class TestRootTilt:
+    """core.pose.solver.root_tilt: the tilt the upright prior pulls on, measured like pelvis_tilt.tilted turns it."""
+
+    def test_rest_is_zero_and_yaw_does_not_tilt(self, chain):
+        from drapecap.core.kinematics.twist import exp_so3
+        from drapecap.core.pose.solver import root_tilt
+
+        axis = tilt_dofs(chain)[0]
+        up = np.array([0.0, 0.0, 1.0])
+        assert root_tilt(np.eye(3), axis, up)[0] == 0.0
+        assert abs(root_tilt(exp_so3([0, 0, 1.3]), axis, up)[0]) < 1e-12
+
+    @pytest.mark.parametrize("degrees", [-20.0, 7.0])
+    def test_tilting_the_pelvis_changes_it_by_the_angle(self, chain, degrees):
+        from drapecap.core.pose.solver import root_tilt
+
+        axis = tilt_dofs(chain)[0]
+        up = np.array([0.0, 0.0, 1.0])
+        x = chain.rest_pose()
+        x[2] = 0.8  # a heading
+        before = root_tilt(chain.forward(x).root[:3, :3], axis, up)[0]
+        after = root_tilt(chain.forward(tilted(chain, x, degrees)).root[:3, :3], axis, up)[0]
+        assert np.rad2deg(after - before) == pytest.approx(degrees, abs=1e-9)
+
+
+class TestUprightPriorInTheSolver:
+    """Legs seen, pelvis hidden: the tilt is unobservable; the TiltPrior decides it, nothing else moves."""
+
+    def solve(self, weight: float) -> tuple[float, float]:
+        from drapecap.core.kinematics.skinning import Skin
+        from drapecap.core.pose.correspondences import LineCorrespondences
+        from drapecap.core.pose.solver import SolverOptions, TemporalPrior, TiltPrior, root_tilt, solve_pose
+
+        from .capsule_scene import ring_cameras, tube
+
+        chain, segments = lower_body()
+        parts = [(tube(a, b, r)[0], chain.joint_index(n)) for n, (a, b, r) in segments.items()
+                 if n != chain.names[0]]  # the legs only: the pelvis is hidden
+        skin = Skin(chain, np.concatenate([v for v, _ in parts]), np.concatenate([np.full(len(v), j) for v, j in parts]))
+        truth = walking_pose(chain)
+        start = tilted(chain, truth, 10.0)
+        fk = chain.forward(truth)
+        X = skin.pose_points(fk)
+        cams = ring_cameras()
+        ci = np.repeat(np.arange(len(cams)), len(X))
+        idx = np.tile(np.arange(len(X)), len(cams))
+        uv = np.concatenate([c.project(X) for c in cams])
+        corr = LineCorrespondences.from_pixels(cams, ci, idx, uv)
+        axis = tilt_dofs(chain)[0]
+        up = np.array([0.0, 0.0, 1.0])
+        target = root_tilt(fk.root[:3, :3], axis, up)[0]
+        prior = TemporalPrior(pose=start, weights=np.zeros(chain.layout.size),
+                              tilt=TiltPrior(axis=axis, up=up, target=target, weight=weight))
+        sol = solve_pose(skin, corr, start, SolverOptions(max_iterations=20, normalise="pixels"), prior)
+        tilt_error = np.rad2deg(root_tilt(sol.fk.root[:3, :3], axis, up)[0] - target)
+        legs_moved = float(np.abs(skin.pose_points(sol.fk) - X).max())
+        return float(tilt_error), legs_moved
+
+    def test_without_the_prior_the_tilt_stays_where_it_started(self):
+        tilt_error, legs_moved = self.solve(0.0)
+        assert tilt_error == pytest.approx(10.0, abs=0.5)
+        assert legs_moved < 1e-4
+
+    def test_the_prior_brings_it_back_and_the_legs_stay(self):
+        tilt_error, legs_moved = self.solve(1e4)
+        assert abs(tilt_error) < 0.1
+        assert legs_moved < 1e-4
