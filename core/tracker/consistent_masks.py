@@ -51,35 +51,45 @@ def capture_volume(cameras: Sequence[Camera], reach: float = 0.7) -> tuple[np.nd
     return centre - half, centre + half
 
 
-def _views_agree(cameras: Sequence[Camera], masks: Sequence[np.ndarray], points: np.ndarray,
-                 min_views: int) -> np.ndarray:
-    """(K,) bool: the points project into foreground in every camera that sees them, seen by >= min_views."""
+def _views_agree(cameras: Sequence[Camera], distances: Sequence[np.ndarray], points: np.ndarray,
+                 half_size: float, min_views: int) -> np.ndarray:
+    """(K,) bool: for every camera that sees a point, foreground lies within the projected half-diagonal of
+    its voxel (``half_size`` m; 0 = the point's own pixel), and at least ``min_views`` cameras see it.
+    ``distances``: per camera, each pixel's distance to the nearest foreground pixel (0 on foreground)."""
     seen = np.zeros(len(points), int)
     ok = np.ones(len(points), bool)
-    for cam, mask in zip(cameras, masks):
-        uv, inside = _pixels(cam, points, mask.shape)
-        fg = np.zeros(len(points), bool)
-        fg[inside] = mask[uv[inside, 1], uv[inside, 0]]
+    for cam, dist in zip(cameras, distances):
+        uv, inside = _pixels(cam, points, dist.shape)
+        near = np.ones(len(points), bool)
+        if half_size > 0:
+            depth = np.maximum(cam.world_to_camera(points[inside])[:, 2], 1e-6)
+            reach = half_size * cam.K[0, 0] / depth
+        else:
+            reach = 0.0
+        near[inside] = dist[uv[inside, 1], uv[inside, 0]] <= reach
         seen += inside
-        ok &= fg | ~inside
+        ok &= near
     return ok & (seen >= min_views)
 
 
 def carve(cameras: Sequence[Camera], masks: Sequence[np.ndarray], lo: np.ndarray, hi: np.ndarray,
-          voxel: float, levels: int = 2, min_views: int = 2) -> np.ndarray:
+          voxel: float, levels: int | None = None, min_views: int = 2, coarse_cells: int = 64) -> np.ndarray:
     """(K, 3) centres of the voxels (edge ``voxel`` m at the finest level) in the box lo..hi whose
     projection is foreground in every camera that sees them; coarse to fine, each level halving the edge.
 
-    The coarse levels test with masks dilated by the voxel's footprint so that thin parts survive.
+    By default the coarsest level has about ``coarse_cells`` voxels along the box's longest side (a large
+    room does not make the first grid huge). A coarse voxel is kept when foreground lies within its projected
+    size in every view that sees it (so thin parts survive); the finest level tests the centre's own pixel.
     """
+    if levels is None:
+        levels = max(2, 1 + int(np.ceil(np.log2(max(1.0, float(np.max(hi - lo)) / (coarse_cells * voxel))))))
     size = voxel * 2 ** (levels - 1)
     axes = [np.arange(a + size / 2, b, size) for a, b in zip(lo, hi)]
     points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    distances = [cv2.distanceTransform((~np.asarray(m, bool)).astype(np.uint8), cv2.DIST_L2, 3) for m in masks]
     for level in range(levels):
-        px = _footprint_px(cameras, points, size)
-        test = [cv2.dilate(m.astype(np.uint8), _disk(r)).astype(bool) if r > 0 else m
-                for m, r in zip(masks, px)] if level < levels - 1 else list(masks)
-        points = points[_views_agree(cameras, test, points, min_views)]
+        half = 0.5 * np.sqrt(3.0) * size if level < levels - 1 else 0.0
+        points = points[_views_agree(cameras, distances, points, half, min_views)]
         if level == levels - 1 or len(points) == 0:
             break
         size /= 2
@@ -97,7 +107,7 @@ def _pixels(cam: Camera, points: np.ndarray, shape: tuple[int, int]) -> tuple[np
         p = cam.project(points[front])
         ok = np.all(np.isfinite(p), axis=1)
         q = np.full((len(p), 2), -1, np.int64)
-        q[ok] = np.rint(p[ok]).astype(np.int64)
+        q[ok] = np.rint(np.clip(p[ok], -1e9, 1e9)).astype(np.int64)
         uv[front] = q
     inside = (uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)
     return uv, inside
@@ -128,7 +138,10 @@ def hull_masks(cameras: Sequence[Camera], masks: Sequence[np.ndarray | None], vo
     if len(have) < 3:
         return list(masks)
     cams = [cameras[i] for i in have]
-    lo, hi = volume if volume is not None else capture_volume(cams)
+    try:
+        lo, hi = volume if volume is not None else capture_volume(cams)
+    except np.linalg.LinAlgError:  # optical axes all parallel: no common volume to carve
+        return list(masks)
     # seen by all but one: two opposite cameras alone agree on their whole common axis
     points = carve(cams, [masks[i] for i in have], lo, hi, voxel, min_views=len(cams) - 1)
     if len(points) == 0:

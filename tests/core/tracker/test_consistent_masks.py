@@ -79,3 +79,20 @@ class TestTemporalVote:
         out = temporal_vote(first, [broken])
         for f, kept in zip(first, out):
             np.testing.assert_array_equal(kept, f)
+
+
+class TestHullMasksEdgeCases:
+    def test_parallel_cameras_leave_the_masks_alone(self, scene):
+        from drapecap.core.camera import Camera
+
+        cams, masks = scene
+        R = np.eye(3)
+        parallel = [Camera(f"p{k}", cams[0].K, [], R, [0.3 * k, 0.0, 3.0], cams[0].size) for k in range(4)]
+        out = hull_masks(parallel, masks)
+        assert all(o is m for o, m in zip(out, masks))
+
+    def test_a_large_room_keeps_the_first_grid_small(self, scene):
+        cams, masks = scene
+        lo, hi = np.array([-20.0, -20.0, -5.0]), np.array([20.0, 20.0, 5.0])
+        pts = carve(cams, masks, lo, hi, voxel=0.03, min_views=3)
+        assert len(pts) > 100 and np.abs(pts[:, :2]).max() < 0.5
