@@ -11,6 +11,7 @@ import cv2
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ..correspondence import huber_weights
 from ..segmentation import segment
 
 
@@ -141,6 +142,6 @@ def match(rim_idx: np.ndarray, rim_uv: np.ndarray, target: ViewTarget, settings)
     idx, tgt, dist = np.concatenate(idx), np.concatenate(tgt), np.concatenate(dist)
     cutoff = max(15.0, 3.0 * float(np.median(dist)))
     step = np.linalg.norm(tgt - np.concatenate([rim_uv, rim_uv[j]]) if settings.symmetric else tgt - rim_uv, axis=1)
-    weights = np.where(step <= 2.0, 1.0, 2.0 / np.maximum(step, 1e-9))
+    weights = huber_weights(step, 2.0)
     weights[dist > cutoff] = 0.0
     return idx, tgt, weights
