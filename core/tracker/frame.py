@@ -23,6 +23,7 @@ from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, TiltPrior, solve_pose
 from ..cloth import Wind
 from . import views
+from .consistent_masks import temporal_vote
 from .model import BodyModel, PosedModel
 from .pelvis_tilt import tilt_dofs, tilted
 from .skirt_model import ClothState
@@ -151,30 +152,44 @@ def silhouette_error(ious: np.ndarray) -> float:
 
 def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                 plates: Sequence[np.ndarray | None] | None, posed: PosedModel, settings: TrackerSettings,
-                timer: StageTimer) -> list[views.ViewTarget | None]:
-    """Segment every camera's image with the posed model (legs and skirt) projected as the shape prior."""
+                timer: StageTimer, previous: Sequence[np.ndarray | None] | None = None
+                ) -> list[views.ViewTarget | None]:
+    """Segment every camera's image with the posed model (legs and skirt) projected as the shape prior.
+
+    ``previous``: the previous frame's plate differences (one per camera, or None): the segmentations are
+    kept within a few pixels of them, so what appears for one frame only (an occluder, a glitch) is cut.
+    """
     with timer("silhouette"):
         priors = [model.mask(posed, cam) for cam in cameras]
-    targets: list[views.ViewTarget | None] = []
+    masks: list[np.ndarray | None] = []
     with timer("segment"):
         for ci, image in enumerate(images):
-            if image is None:
-                targets.append(None)
-                continue
             plate = plates[ci] if plates is not None else None
-            if views.broken_view(image, plate, settings.broken_view_fraction):
-                targets.append(None)
+            if image is None or views.broken_view(image, plate, settings.broken_view_fraction):
+                masks.append(None)
                 continue
-            targets.append(views.segment_view(image, priors[ci], plate, settings))
-    return targets
+            masks.append(views.segment_mask(image, priors[ci], plate, settings))
+        if previous is not None and settings.transient_filter:
+            masks = temporal_vote(masks, [previous], radius_fraction=settings.transient_radius)
+        return [None if m is None else views.target_from_mask(m) for m in masks]
+
+
+def plate_differences(images: Sequence[np.ndarray | None], plates: Sequence[np.ndarray | None] | None
+                      ) -> list[np.ndarray | None] | None:
+    """One plate difference (core.tracker.views.foreground_mask) per camera; None without plates."""
+    if plates is None:
+        return None
+    return [None if im is None or pl is None else views.foreground_mask(im, pl) for im, pl in zip(images, plates)]
 
 
 def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                 plates: Sequence[np.ndarray | None] | None, frame: int, x_pred: np.ndarray,
                 settings: TrackerSettings, timer: StageTimer | None = None,
-                prior_pose: np.ndarray | None = None, cloth: ClothState | None = None) -> FrameResult:
+                prior_pose: np.ndarray | None = None, cloth: ClothState | None = None,
+                previous: Sequence[np.ndarray | None] | None = None) -> FrameResult:
     """Track one frame from the predicted pose ``x_pred`` ((P,) pose vector); the temporal prior pulls
-    towards ``prior_pose`` (default: the prediction). ``cloth``: the skirt's state after the previous frame."""
+    towards ``prior_pose`` (default: the prediction). ``cloth``: the skirt's state after the previous frame;
+    ``previous``: the previous frame's plate differences (see :func:`segment_all`)."""
     timer = timer or StageTimer()
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
@@ -188,7 +203,7 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     ious = np.full(len(cameras), np.nan)
     outer = max(1, settings.outer_iterations)
     for k in range(outer):
-        targets = segment_all(model, cameras, images, plates, posed, settings, timer)
+        targets = segment_all(model, cameras, images, plates, posed, settings, timer, previous)
         posed, it = fit_to_targets(model, cameras, targets, posed.x, prior, settings, timer, posed.cloth)
         iterations += it
         ious = silhouette_ious(model, cameras, targets, posed, timer)

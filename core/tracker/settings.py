@@ -54,6 +54,10 @@ class TrackerSettings:
             the pose from a better tilt (measured on the knee-up from the true pose, frames 76-92: hip
             flexion 4.54 deg without the search, 2.70 with it, 2.10 refitting but knee 1.06 vs 0.70 and
             slower, so off by default).
+        transient_filter: keep each frame's segmentations within a few pixels of the previous frame's plate
+            differences, so that what shows for one frame only (an occluder, a glitch, the paper's random
+            boxes) is cut (with background plates); ``transient_radius``: how far the subject may move between
+            frames, as a share of the image height. Off by default until measured on the degraded takes.
         broken_view_fraction: a view whose image differs from its clean plate over more than this share
             (after a 5x5 median) is not used on that frame (a broken grab, a flash); a frame without any
             usable view keeps its predicted pose with silhouette error 1.
@@ -101,6 +105,8 @@ class TrackerSettings:
     tilt_search_rounds: int = 3
     tilt_refit: bool = False
     tilt_prior_weight: float = 0.0
+    transient_filter: bool = False
+    transient_radius: float = 0.04
     broken_view_fraction: float = 0.5
     lost_iou: float = 0.6
     seed: int = 0

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..camera import Camera
 from ..jobs import CancelRequested, Pending
-from .frame import StageTimer, fit_to_targets, neutral_prior, pose_model, silhouette_error, silhouette_ious, track_frame
+from .frame import (StageTimer, fit_to_targets, neutral_prior, plate_differences, pose_model, silhouette_error,
+                    silhouette_ious, track_frame)
 from .consistent_masks import hull_masks, temporal_vote
 from .initialise import heading_candidates, silhouette_centre
 from .model import BodyModel
@@ -267,6 +268,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
     first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
                              prior_root_weight=0.0, icp_iterations=3 * settings.icp_iterations)
     hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
+    previous_images: list[np.ndarray | None] = []
     try:
         for frame in frames:
             timer = StageTimer()
@@ -287,11 +289,14 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                 hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
                               for x in starts]
             else:
+                with timer("segment"):
+                    previous = plate_differences(previous_images, plates) if settings.transient_filter else None
                 for results in hypotheses:
                     history = [r.pose for r in results[-2:]]
                     results.append(track_frame(model, cameras, images, plates, frame,
                                                predict(model, history, settings), settings, timer,
-                                               cloth=ClothState.after(results[-1].skirt)))
+                                               cloth=ClothState.after(results[-1].skirt), previous=previous))
+            previous_images = images
             if len(hypotheses) > 1 and not _decided(hypotheses, settings):
                 if report_pending:
                     yield Pending(frame, f"{len(hypotheses)} start hypotheses")

@@ -75,15 +75,20 @@ def target_from_mask(mask: np.ndarray) -> ViewTarget:
     return t
 
 
+def segment_mask(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | None, settings) -> np.ndarray:
+    """(H, W) bool level-set segmentation of one view with the projected model as shape prior (or the plate
+    difference with ``settings.segment`` off)."""
+    if settings.segment:
+        return segment(image, prior_mask, settings.segmentation, plate=plate).mask
+    mask = foreground_mask(image, plate)
+    if mask is None:
+        raise ValueError("segment=False needs a background plate")
+    return mask
+
+
 def segment_view(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | None, settings) -> ViewTarget:
     """Level-set segmentation of one view with the projected model as shape prior."""
-    if settings.segment:
-        mask = segment(image, prior_mask, settings.segmentation, plate=plate).mask
-    else:
-        mask = foreground_mask(image, plate)
-        if mask is None:
-            raise ValueError("segment=False needs a background plate")
-    return target_from_mask(mask)
+    return target_from_mask(segment_mask(image, prior_mask, plate, settings))
 
 
 def broken_view(image: np.ndarray, plate: np.ndarray | None, fraction: float, threshold: float = 18.0) -> bool:
