@@ -59,11 +59,10 @@ def _views_agree(cameras: Sequence[Camera], distances: Sequence[np.ndarray], poi
     seen = np.zeros(len(points), int)
     ok = np.ones(len(points), bool)
     for cam, dist in zip(cameras, distances):
-        uv, inside = _pixels(cam, points, dist.shape)
+        uv, inside, depth = _pixels(cam, points, dist.shape)
         near = np.ones(len(points), bool)
         if half_size > 0:
-            depth = np.maximum(cam.world_to_camera(points[inside])[:, 2], 1e-6)
-            reach = half_size * cam.K[0, 0] / depth
+            reach = half_size * cam.K[0, 0] / depth[inside]
         else:
             reach = 0.0
         near[inside] = dist[uv[inside, 1], uv[inside, 0]] <= reach
@@ -98,11 +97,14 @@ def carve(cameras: Sequence[Camera], masks: Sequence[np.ndarray], lo: np.ndarray
     return points
 
 
-def _pixels(cam: Camera, points: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """((K, 2) int pixel (u, v) of each point, (K,) bool: in front of the camera and inside the image)."""
+def _pixels(cam: Camera, points: np.ndarray, shape: tuple[int, int]
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """((K, 2) int pixel (u, v) of each point, (K,) bool: in front of the camera and inside the image,
+    (K,) depth along the optical axis, metres)."""
     h, w = shape
     uv = np.full((len(points), 2), -1, np.int64)
-    front = cam.world_to_camera(points)[:, 2] > 1e-6
+    depth = cam.world_to_camera(points)[:, 2]
+    front = depth > 1e-6
     if np.any(front):
         p = cam.project(points[front])
         ok = np.all(np.isfinite(p), axis=1)
@@ -110,20 +112,14 @@ def _pixels(cam: Camera, points: np.ndarray, shape: tuple[int, int]) -> tuple[np
         q[ok] = np.rint(np.clip(p[ok], -1e9, 1e9)).astype(np.int64)
         uv[front] = q
     inside = (uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)
-    return uv, inside
+    return uv, inside, depth
 
 
-def _footprint_px(cameras: Sequence[Camera], points: np.ndarray, size: float) -> list[int]:
-    """Per camera, the half-diagonal in pixels of a voxel of edge ``size`` at the points' median depth."""
-    out = []
-    for cam in cameras:
-        if len(points) == 0:
-            out.append(0)
-            continue
-        depth = cam.world_to_camera(points)[:, 2]
-        typical = float(np.median(depth[depth > 0])) if np.any(depth > 0) else 1.0
-        out.append(int(np.ceil(0.5 * size * np.sqrt(3) * cam.K[0, 0] / max(typical, 1e-3))))
-    return out
+def _footprint_px(cam: Camera, depth: np.ndarray, size: float) -> int:
+    """The half-diagonal in pixels of a voxel of edge ``size`` at the median of the (K,) depths in front."""
+    front = depth[depth > 0]
+    typical = float(np.median(front)) if front.size else 1.0
+    return int(np.ceil(0.5 * size * np.sqrt(3) * cam.K[0, 0] / max(typical, 1e-3)))
 
 
 def _disk(radius: int) -> np.ndarray:
@@ -148,10 +144,10 @@ def hull_masks(cameras: Sequence[Camera], masks: Sequence[np.ndarray | None], vo
         return list(masks)
     out = list(masks)
     for i, cam in zip(have, cams):
-        uv, inside = _pixels(cam, points, masks[i].shape)
+        uv, inside, depth = _pixels(cam, points, masks[i].shape)
         hull = np.zeros(masks[i].shape, np.uint8)
         hull[uv[inside, 1], uv[inside, 0]] = 1
-        r = _footprint_px([cam], points, voxel)[0]
+        r = _footprint_px(cam, depth, voxel)
         hull = cv2.dilate(hull, _disk(max(1, r)))
         out[i] = masks[i] & hull.astype(bool)
     return out

@@ -165,10 +165,7 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     with timer("segment"):
         for ci, image in enumerate(images):
             plate = plates[ci] if plates is not None else None
-            if image is None or views.broken_view(image, plate, settings.broken_view_fraction):
-                masks.append(None)
-                continue
-            masks.append(views.segment_mask(image, priors[ci], plate, settings))
+            masks.append(None if image is None else views.segment_mask(image, priors[ci], plate, settings))
         if previous is not None and settings.transient_filter:
             masks = temporal_vote(masks, [previous], radius_fraction=settings.transient_radius)
         return [None if m is None else views.target_from_mask(m) for m in masks]
@@ -191,6 +188,10 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     towards ``prior_pose`` (default: the prediction). ``cloth``: the skirt's state after the previous frame;
     ``previous``: the previous frame's plate differences (see :func:`segment_all`)."""
     timer = timer or StageTimer()
+    with timer("segment"):  # a broken view is as good as a missing one, for the whole frame
+        images = [None if im is None or views.broken_view(im, plates[ci] if plates is not None else None,
+                                                          settings.broken_view_fraction) else im
+                  for ci, im in enumerate(images)]
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
     weights = prior_weights(model, settings)
@@ -292,8 +293,9 @@ def search_pelvis_tilt(model: BodyModel, cameras, targets, posed: PosedModel, io
                 fitted, it = fit_to_targets(model, cameras, targets, x, prior, settings, timer, best.cloth)
                 iterations += it
                 fitted_ious = silhouette_ious(model, cameras, targets, fitted, timer)
-                if silhouette_error(fitted_ious) < best_err:
-                    best, best_ious, best_err = fitted, fitted_ious, silhouette_error(fitted_ious)
+                fitted_err = silhouette_error(fitted_ious)
+                if fitted_err < best_err:
+                    best, best_ious, best_err = fitted, fitted_ious, fitted_err
             break
         if not improved:
             step /= 2

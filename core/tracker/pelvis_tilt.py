@@ -45,9 +45,9 @@ def tilted(chain: KinematicChain, x: np.ndarray, degrees: float) -> np.ndarray |
     centre = fk.joint_positions[hips].mean(axis=0)
     pivot = fk.joint_positions[0]
     a = np.deg2rad(degrees)
-    R = exp_so3(a * (fk.root[:3, :3] @ axis))
     delta = np.zeros(chain.layout.size)
     delta[:3] = a * (fk.root[:3, :3] @ axis)
+    R = exp_so3(delta[:3])
     delta[3:6] = (R - np.eye(3)) @ (pivot - centre)  # retract turns about the root joint; move it to the hips
     out = chain.retract(x, delta)
     for i, s in zip(idx, signs):

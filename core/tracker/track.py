@@ -136,8 +136,7 @@ def consistent_first_masks(cameras: Sequence[Camera], images: Sequence[np.ndarra
                            ) -> list[np.ndarray | None]:
     """The first frame's plate differences, kept where the next frames and the other views confirm them."""
     def differences(imgs):
-        return [views.foreground_mask(img, plates[i] if plates is not None else None)
-                if img is not None else None for i, img in enumerate(imgs)]
+        return plate_differences(imgs, plates) or [None] * len(imgs)
 
     masks = differences(images)
     if not settings.consistent_first_masks:

@@ -91,12 +91,17 @@ def segment_view(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | 
     return target_from_mask(segment_mask(image, prior_mask, plate, settings))
 
 
+def plate_difference(image: np.ndarray, plate: np.ndarray) -> np.ndarray:
+    """(H, W) int16 largest absolute channel difference of a (H, W, 3) uint8 image from its clean plate."""
+    return np.abs(image.astype(np.int16) - plate.astype(np.int16)).max(axis=2)
+
+
 def broken_view(image: np.ndarray, plate: np.ndarray | None, fraction: float, threshold: float = 18.0) -> bool:
     """Whether more than ``fraction`` of the image differs from the clean plate (a broken grab, a flash, a
     covered lens): such a view tells nothing about the subject. False without a plate."""
     if plate is None or fraction >= 1.0:
         return False
-    diff = np.abs(image.astype(np.int16) - plate.astype(np.int16)).max(axis=2)
+    diff = plate_difference(image, plate)
     # 25 % impulse noise alone changes a quarter of the pixels: judge on the median-filtered difference
     return float((cv2.medianBlur(diff.astype(np.uint8), 5) > threshold).mean()) > fraction
 
@@ -108,7 +113,7 @@ def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: floa
     (legs may be separate blobs). None without a plate."""
     if plate is None:
         return None
-    diff = np.abs(image.astype(np.int16) - plate.astype(np.int16)).max(axis=2)
+    diff = plate_difference(image, plate)
     mask = cv2.morphologyEx((diff > threshold).astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(mask)
     if n <= 1:
