@@ -39,14 +39,17 @@ class LevelSetParams:
         margin, margin_fraction: ROI = prior bounding box grown by max(margin px, fraction·box size)
             on each side (40 px, 0.15); the front cannot leave the ROI, so this is the capture range
             for limbs that moved out of the prior.
-        max_pixels: ROIs larger than this many pixels are downscaled to it (30000) with INTER_AREA.
+        max_pixels: ROIs larger than this many pixels are downscaled to it (60000) with INTER_AREA
+            (30000 lost about 1 px on each side of thin limbs: IoU against truth masks 0.946 vs 0.934 on
+            the no-skirt walk, 0.973 vs 0.964 on the skirt dance; ~20 ms more per view).
         plate_weight: with a background plate, initial share w of the plate component in
             p2 = w·N(plate, σ²) + (1 − w)·p_changed (0.6; then re-estimated by EM).
-        plate_sigma_min: floor of the robustly estimated plate noise σ, colour units (8.0, one bin
-            width of the default histogram: a plate term much sharper than the histograms it competes
-            with makes object/background blend pixels on the boundary look "changed background" and
-            pushes the contour outwards; synthetic clean scene IoU 0.9865 with a floor of 2, 0.9935
-            with 8).
+        plate_sigma_min: floor of the robustly estimated plate noise σ, colour units (2.0). Above the
+            real noise the plate term cannot see a subject whose colour is close to the plate's: on the
+            low-key synthetic takes (shaded skirt and legs about 10 units from the plate) the segmentation's
+            IoU against the rendered truth masks was 0.906-0.913 with a floor of 8, 0.955-0.964 with 2,
+            0.960-0.969 with 1 (skirt takes; no-skirt walk 0.888 -> 0.934); real footage's own noise
+            (estimated per frame) sets σ above the floor anyway.
     """
 
     median_filter: int = 3
@@ -67,9 +70,9 @@ class LevelSetParams:
     tolerance: float = 0.004
     margin: int = 40
     margin_fraction: float = 0.15
-    max_pixels: int = 30000
+    max_pixels: int = 60000
     plate_weight: float = 0.6
-    plate_sigma_min: float = 8.0
+    plate_sigma_min: float = 2.0
 
     def __post_init__(self) -> None:
         if self.colour_space not in COLOUR_SPACES:

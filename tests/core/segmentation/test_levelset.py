@@ -8,6 +8,8 @@ from drapecap.core.correspondence.silhouette_metrics import mask_iou as iou
 from drapecap.core.segmentation.levelset import segment
 from drapecap.core.segmentation.params import LevelSetParams
 
+from .conftest import blob_mask, shifted_dilated
+
 
 def perimeter(mask: np.ndarray) -> float:
     contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_LIST, cv2.CHAIN_APPROX_NONE)
@@ -70,7 +72,7 @@ class TestSegment:
     def test_downscaled_matches_full_resolution(self, clean_scene):
         s = clean_scene
         full = segment(s.image, s.prior, LevelSetParams(max_pixels=10 ** 7))
-        small = segment(s.image, s.prior)
+        small = segment(s.image, s.prior, LevelSetParams(max_pixels=20000))
         assert full.diagnostics.scale == 1.0 and small.diagnostics.scale < 0.7
         assert iou(full.mask, small.mask) >= 0.98
 
@@ -118,3 +120,27 @@ class TestSegment:
         covered = np.count_nonzero(r.mask & arm) / np.count_nonzero(arm)
         assert covered >= 0.85
         assert r.diagnostics.front_speed < LevelSetParams().tolerance
+
+    def test_dim_subject_on_dark_background_with_plate(self):
+        """Low-key footage (the synthetic takes' studio): the subject's shaded side is as dark as the tiled
+        background and often differs from the clean plate by only ~10 colour units while the sensor noise is ~1;
+        the plate term must then be sharper than the histograms' 8-unit bins (a noise floor of 8 lost the shaded
+        side: IoU 0.91 against the rendered truth masks of the skirt takes, 0.96 with the floor of 2)."""
+        rng = np.random.default_rng(4)
+        truth = blob_mask()
+        tiles = rng.uniform(30.0, 70.0, (480 // 40, 640 // 40))  # a tiled studio: as dark as the shaded side
+        plate = np.repeat(np.repeat(tiles, 40, axis=0), 40, axis=1)[..., None] * np.array([1.0, 1.0, 1.1])
+        img = plate.copy()
+        xs = np.nonzero(truth)[1]
+        # lit on the left, shaded on the right
+        shade = 45.0 - 35.0 * (xs - xs.min()) / (xs.max() - xs.min())
+        img[truth] = 40.0 + shade[:, None] * np.array([1.0, 0.8, 0.7])[None, :]
+        img = np.clip(img + rng.normal(0.0, 1.0, img.shape), 0, 255).astype(np.uint8)
+        plate8 = np.clip(plate + rng.normal(0.0, 0.3, plate.shape), 0, 255).astype(np.uint8)
+        prior = shifted_dilated(truth)
+        r = segment(img, prior, plate=plate8)
+        coarse = segment(img, prior, LevelSetParams(plate_sigma_min=8.0), plate=plate8)
+        score, score8 = iou(r.mask, truth), iou(coarse.mask, truth)
+        print(f"\ndim: IoU {score:.4f} (plate sigma {r.diagnostics.plate_sigma:.2f}), {score8:.4f} with a floor of 8")
+        assert score >= 0.97
+        assert score > score8 + 0.02
