@@ -38,10 +38,13 @@ def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool
     return out
 
 
-def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, keep_angles: bool = False) -> dict:
+def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, keep_angles: bool = False,
+               overrides: dict | None = None, poses_dir: Path | None = None) -> dict:
     """Track one take with the core tracker (stage timings kept) and score it against its truth.
 
     With ``keep_angles`` the row also holds "angles": the tracked clinical angles, name -> (F,) degrees.
+    ``overrides``: TrackerSettings fields; ``poses_dir``: the tracked (F, P) poses and their frames are written
+    there as ``<take>_<cloth|nocloth>.npz``.
     """
     import bpy
 
@@ -59,13 +62,17 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, 
     results = []
     t0 = time.perf_counter()
     for r in track(session.model, session.cameras, session.read_images, session.frames,
-                   TrackerSettings(segment=segmentation), plates=session.plates):
+                   TrackerSettings(segment=segmentation, **(overrides or {})), plates=session.plates):
         results.append(r)
         print(f"  {take.name} frame {r.frame}: IoU {np.nanmean(r.iou):.3f}, {r.timings.get('total', 0):.2f} s",
               flush=True)
     wall = time.perf_counter() - t0
     session.close()
     poses = np.array([r.pose for r in results])
+    if poses_dir is not None:
+        poses_dir.mkdir(parents=True, exist_ok=True)
+        np.savez(poses_dir / f"{take.name}_{'cloth' if cloth else 'nocloth'}.npz", frames=[r.frame for r in results],
+                 poses=poses)
     out = evaluate_poses(session.subject, [r.frame for r in results], poses, spec["truth_angles"])
     if keep_angles:
         from drapecap.core.tracker.metrics import chain_angles_deg
@@ -127,6 +134,20 @@ def skirt_errors(results, coords, frames, vertices, tris) -> dict:
             "drape_ms": float(np.mean(drape_ms))}
 
 
+def parse_setting(text: str) -> tuple[str, object]:
+    """"name=value" -> (name, value) for a TrackerSettings field: a number cast to the field's type, or None."""
+    from drapecap.core.tracker.settings import TrackerSettings
+
+    name, _, value = text.partition("=")
+    if not hasattr(TrackerSettings(), name):
+        raise SystemExit(f"--set {text}: TrackerSettings has no field {name!r}")
+    if value == "None":
+        return name, None
+    default = getattr(TrackerSettings(), name)
+    kind = float if default is None or isinstance(default, float) else type(default)
+    return name, (value.lower() in ("1", "true", "yes") if kind is bool else kind(float(value)))
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--takes", nargs="*", default=[], help="existing take folders")
@@ -141,7 +162,11 @@ def main(argv=None) -> int:
     p.add_argument("--cloth", default="on", choices=["on", "off", "both"],
                    help="track skirt takes with the cloth model, without it, or both (the ablation)")
     p.add_argument("--cache", default=str(Path.home() / ".cache" / "drapecap-bench"))
+    p.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
+                   help="tracker settings to override (numbers or None), e.g. skirt_weight=0.5")
+    p.add_argument("--poses", default="", help="folder to write the tracked poses to (one .npz per take)")
     args = p.parse_args(argv)
+    overrides = dict(parse_setting(kv) for kv in args.set)
     size = tuple(int(v) for v in args.size.split("x"))
     takes = [Path(t) for t in args.takes]
     if args.generate:
@@ -153,7 +178,8 @@ def main(argv=None) -> int:
     for take in takes:
         for cloth in ((True, False) if args.cloth == "both" else (args.cloth == "on",)):
             name = take.name + ("" if args.cloth != "both" else ("_cloth" if cloth else "_nocloth"))
-            rows[name] = bench_take(take, args.track, not args.no_segmentation, cloth)
+            rows[name] = bench_take(take, args.track, not args.no_segmentation, cloth, overrides=overrides,
+                                    poses_dir=Path(args.poses) if args.poses else None)
     from drapecap.cli.evaluate import print_table
 
     print()

@@ -101,7 +101,7 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
             with timer("correspond"):
                 mi, uv, w = views.match(rim_idx, rim_uv, target, settings)
                 if model.skirt is not None:  # the draped skirt is only an approximation of the cloth
-                    w = np.where(mi >= model.skin.n_vertices, w * settings.skirt_weight, w)
+                    w = w * skirt_row_weights(model, posed, mi, settings)
             cam_idx.append(np.full(mi.size, ci))
             model_idx.append(mi)
             pixels.append(uv)
@@ -118,6 +118,23 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
         if step < settings.icp_tolerance:
             break
     return posed, iterations
+
+
+def skirt_row_weights(model: BodyModel, posed: PosedModel, model_idx: np.ndarray, settings: TrackerSettings
+                      ) -> np.ndarray:
+    """(M,) weight factor of each correspondence's model point: 1 on the body, ``skirt_weight`` on the draped
+    skirt, ``skirt_waist_weight`` (when set) on skirt particles that hang from the pelvis (the waist's free
+    cloth, whose outline moves with the hidden pelvis' tilt rather than with the legs)."""
+    n = model.skin.n_vertices
+    out = np.ones(model_idx.size)
+    on = model_idx >= n
+    if not on.any() or posed.skirt is None:
+        return out
+    out[on] = settings.skirt_weight
+    if settings.skirt_waist_weight is not None:
+        waist = posed.skirt.joints[model_idx[on] - n] == model.skirt.root_joint
+        out[np.flatnonzero(on)[waist]] = settings.skirt_waist_weight
+    return out
 
 
 def pose_model(model: BodyModel, x: np.ndarray, cloth: ClothState | None, timer: StageTimer) -> PosedModel:

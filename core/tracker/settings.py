@@ -46,6 +46,11 @@ class TrackerSettings:
             start poses at the two best headings.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
             kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims).
+        skirt_waist_weight: the same for the skirt particles that hang from the pelvis (not from a leg);
+            None = ``skirt_weight``. The free cloth below the waist swings (physical cloth lags, the kinematic
+            draping does not), and its outline can only be matched by tilting the hidden pelvis, with both
+            hips turned back: 0.2 (measured from the true pose, knee-up frames 105-135: hip flexion within
+            5 deg throughout, against a drift to 18 deg with 1.0).
         wind_search_rounds: rounds of the wind search after each pose fit when the model has a skirt (0: no
             wind); wind_turn_deg / wind_force_step_deg: its initial direction and force steps, degrees.
         tilt_search_deg, tilt_search_rounds: with a skirt, the pelvis tilt (both hips compensating, so the
@@ -96,6 +101,7 @@ class TrackerSettings:
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
     skirt_weight: float = 1.0
+    skirt_waist_weight: float | None = 0.2
     wind_search_rounds: int = 2
     wind_turn_deg: float = 45.0
     wind_force_step_deg: float = 10.0
