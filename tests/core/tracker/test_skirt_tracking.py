@@ -125,3 +125,27 @@ class TestEstimateWind:
                                    settings, timer)
         assert best.skirt.wind is not None and 0 < best.skirt.wind.force_deg <= 15.0
         assert np.nanmean(ious) > np.nanmean(silhouette_ious(model, cams, targets, posed, timer))
+
+
+class TestSkirtRowWeights:
+    def test_body_skirt_and_waist_rows(self):
+        from drapecap.core.tracker.frame import skirt_row_weights
+
+        model = skirted(capsule_model())
+        posed = model.pose(walk_poses(model, 1)[0])
+        n = model.skin.n_vertices
+        joints = posed.skirt.joints
+        waist = int(np.flatnonzero(joints == model.skirt.root_joint)[0])
+        leg = int(np.flatnonzero(joints != model.skirt.root_joint)[0])
+        idx = np.array([0, n - 1, n + waist, n + leg])
+        w = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=0.2))
+        np.testing.assert_array_equal(w, [1.0, 1.0, 0.2, 0.7])
+        same = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=None))
+        np.testing.assert_array_equal(same, [1.0, 1.0, 0.7, 0.7])
+
+    def test_without_skirt_rows_all_ones(self):
+        from drapecap.core.tracker.frame import skirt_row_weights
+
+        model = skirted(capsule_model())
+        posed = model.pose(walk_poses(model, 1)[0])
+        np.testing.assert_array_equal(skirt_row_weights(model, posed, np.arange(5), TrackerSettings()), np.ones(5))
