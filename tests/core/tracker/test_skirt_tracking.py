@@ -83,7 +83,10 @@ class TestTrackWithSkirt:
         truth = walk_poses(model, 4)
         wind = wind_from(20.0, 12.0)
         frames = {k + 1: render_skirted(model, cams, plates, x, wind, seed=k) for k, x in enumerate(truth)}
-        settings = TrackerSettings(segment=False, icp_iterations=6)
+        # The footage here is rendered from the kinematic draping itself, so its free waist cloth is exact and
+        # carries full weight (the default's 0.2 is for physical cloth, which swings where the draping does not;
+        # measured here with 0.2: 13.3 deg, with 0.5: 5.1 deg, with full weight 1.9 deg).
+        settings = TrackerSettings(segment=False, icp_iterations=6, skirt_waist_weight=None)
         start = rough_start(model, truth[0])
         results = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
                              start_pose=start))
