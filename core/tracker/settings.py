@@ -63,9 +63,9 @@ class TrackerSettings:
             differences, so that what shows for one frame only (an occluder, a glitch, the paper's random
             boxes) is cut (with background plates); ``transient_radius``: how far the subject may move between
             frames, as a share of the image height. Off by default until measured on the degraded takes.
-        broken_view_fraction: a view whose image differs from its clean plate over more than this share
-            (after a 5x5 median) is not used on that frame (a broken grab, a flash); a frame without any
-            usable view keeps its predicted pose with silhouette error 1.
+        broken_view_fraction: a view whose image no longer shows its clean plate's scene over more than this
+            share (core.tracker.views.broken_view) is not used on that frame (a broken grab, a flash); a frame
+            without any usable view keeps its predicted pose with silhouette error 1.
         tilt_prior_weight: with a skirt, weight (px^2 per rad^2) of a pull of the pelvis tilt towards the
             rig's rest pose (upright; core.pose.solver.TiltPrior); 0 = none.
         lost_iou: a view is counted as lost below this IoU (reported, not fatal).

@@ -97,13 +97,40 @@ def plate_difference(image: np.ndarray, plate: np.ndarray) -> np.ndarray:
 
 
 def broken_view(image: np.ndarray, plate: np.ndarray | None, fraction: float, threshold: float = 18.0) -> bool:
-    """Whether more than ``fraction`` of the image differs from the clean plate (a broken grab, a flash, a
-    covered lens): such a view tells nothing about the subject. False without a plate."""
+    """Whether the view shows the plate's scene at all (False: a broken grab, a flash, a covered lens, a
+    moved camera): such a view tells nothing about the subject. False without a plate.
+
+    Broken when more than ``fraction`` of the plate's textured neighbourhoods no longer correlate with the
+    image (:func:`structure_changed`; a wrong row stride shears the whole scene: 0.80-0.90 of them on the
+    degraded walk's corrupted frames, 0.17-0.36 on its other frames with their impulse noise and boxes,
+    0.08-0.13 on clean frames), or when more than ``fraction`` of the pixels differ from the plate by more than
+    ``threshold`` after a 5x5 median (plates without texture; 25 % impulse noise alone changes a quarter).
+    """
     if plate is None or fraction >= 1.0:
         return False
+    if structure_changed(image, plate) > fraction:
+        return True
     diff = plate_difference(image, plate)
-    # 25 % impulse noise alone changes a quarter of the pixels: judge on the median-filtered difference
     return float((cv2.medianBlur(diff.astype(np.uint8), 5) > threshold).mean()) > fraction
+
+
+def structure_changed(image: np.ndarray, plate: np.ndarray, window: int = 15, min_std: float = 2.0,
+                      min_correlation: float = 0.5) -> float:
+    """Share of the plate's textured ``window`` x ``window`` neighbourhoods (grey standard deviation above
+    ``min_std``) whose normalised cross-correlation with the image (5x5 median-filtered against impulse noise)
+    is below ``min_correlation``: the subject and occluders cover some, a sheared or replaced image nearly all.
+    Invariant to gain and offset (exposure). 0 when the plate has no texture."""
+    grey = lambda a: a.astype(np.float32).mean(axis=2) if a.ndim == 3 else a.astype(np.float32)
+    gi = cv2.medianBlur(grey(image).astype(np.uint8), 5).astype(np.float32)
+    gp = grey(plate)
+    box = lambda a: cv2.boxFilter(a, -1, (window, window))
+    mi, mp = box(gi), box(gp)
+    var_i, var_p = box(gi * gi) - mi * mi, box(gp * gp) - mp * mp
+    textured = var_p > min_std ** 2
+    if not textured.any():
+        return 0.0
+    ncc = (box(gi * gp) - mi * mp) / np.sqrt(np.maximum(var_i, 1e-6) * np.maximum(var_p, 1e-6))
+    return float((ncc[textured] < min_correlation).mean())
 
 
 def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: float = 18.0,

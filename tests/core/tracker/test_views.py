@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drapecap.core.tracker.views import broken_view
+from drapecap.core.tracker.views import broken_view, structure_changed
 
 from .capsule_scene import backgrounds, ring_cameras
 
@@ -30,6 +30,31 @@ class TestBrokenView:
         p = self.plate()
         assert broken_view(np.zeros_like(p), p, 0.5)
         assert broken_view(np.full_like(p, 255), p, 0.5)
+
+    def test_a_wrong_row_stride_is_broken(self):
+        p = self.plate()
+        img = p.copy()
+        img[60:200, 120:180] = [200, 40, 40]
+        h, w = img.shape[:2]
+        flat = img.reshape(-1)
+        stride = (w + 7) * 3  # the bytes read with a row stride 7 px too long: the scene sheared
+        sheared = flat[: (flat.size // stride) * stride].reshape(-1, stride)[:, : w * 3].reshape(-1, w, 3)
+        img = np.zeros_like(p)
+        img[: sheared.shape[0]] = sheared
+        assert structure_changed(img, p) > 0.8
+        assert broken_view(img, p, 0.5)
+
+    def test_an_exposure_change_is_fine(self):
+        p = self.plate()
+        img = np.clip(p.astype(float) * 0.7 + 25, 0, 255).astype(np.uint8)  # darker, lifted blacks
+        img[60:200, 120:180] = [200, 40, 40]
+        assert structure_changed(img, p) < 0.3
+        assert not broken_view(img, p, 0.5)
+
+    def test_a_textureless_plate_changes_no_structure(self):
+        flat = np.full((40, 50, 3), 90, np.uint8)
+        assert structure_changed(np.zeros_like(flat), flat) == 0.0
+        assert broken_view(np.zeros_like(flat), flat, 0.5)  # judged on the difference instead
 
     def test_without_a_plate_nothing_is_judged(self):
         assert not broken_view(np.zeros((10, 10, 3), np.uint8), None, 0.5)
