@@ -19,14 +19,16 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_tracker import parse_setting  # noqa: E402
+
 
 def parse_variant(text: str) -> dict:
     """"a=1,b=2.5" -> {"a": 1, "b": 2.5}: LevelSetParams overrides, each cast to its field's type."""
     from drapecap.core.segmentation.params import LevelSetParams
 
     defaults = LevelSetParams()
-    pairs = [item.split("=") for item in text.split(",") if item]
-    return {k.strip(): type(getattr(defaults, k.strip()))(float(v)) for k, v in pairs}
+    return dict(parse_setting(item, defaults) for item in text.split(",") if item)
 
 
 def views_of(take: Path, n_frames: int) -> list[tuple]:

@@ -134,16 +134,20 @@ def skirt_errors(results, coords, frames, vertices, tris) -> dict:
             "drape_ms": float(np.mean(drape_ms))}
 
 
-def parse_setting(text: str) -> tuple[str, object]:
-    """"name=value" -> (name, value) for a TrackerSettings field: a number cast to the field's type, or None."""
-    from drapecap.core.tracker.settings import TrackerSettings
+def parse_setting(text: str, defaults=None) -> tuple[str, object]:
+    """"name=value" -> (name, value) for a field of the ``defaults`` dataclass (TrackerSettings() when None):
+    a number cast to the field's type, a boolean, or None."""
+    if defaults is None:
+        from drapecap.core.tracker.settings import TrackerSettings
 
+        defaults = TrackerSettings()
     name, _, value = text.partition("=")
-    if not hasattr(TrackerSettings(), name):
-        raise SystemExit(f"--set {text}: TrackerSettings has no field {name!r}")
+    name = name.strip()
+    if not hasattr(defaults, name):
+        raise SystemExit(f"{text}: {type(defaults).__name__} has no field {name!r}")
     if value == "None":
         return name, None
-    default = getattr(TrackerSettings(), name)
+    default = getattr(defaults, name)
     kind = float if default is None or isinstance(default, float) else type(default)
     return name, (value.lower() in ("1", "true", "yes") if kind is bool else kind(float(value)))
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from drapecap.core.cloth import Wind, skirt_from_measures
-from drapecap.core.tracker.frame import wind_from, wind_heading
+from drapecap.core.tracker.frame import skirt_row_weights, wind_from, wind_heading
 from drapecap.core.tracker.model import BodyModel
 from drapecap.core.tracker.settings import TrackerSettings
 from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_rest_frame
@@ -132,8 +132,6 @@ class TestEstimateWind:
 
 class TestSkirtRowWeights:
     def test_body_skirt_and_waist_rows(self):
-        from drapecap.core.tracker.frame import skirt_row_weights
-
         model = skirted(capsule_model())
         posed = model.pose(walk_poses(model, 1)[0])
         n = model.skin.n_vertices
@@ -147,8 +145,6 @@ class TestSkirtRowWeights:
         np.testing.assert_array_equal(same, [1.0, 1.0, 0.7, 0.7])
 
     def test_without_skirt_rows_all_ones(self):
-        from drapecap.core.tracker.frame import skirt_row_weights
-
         model = skirted(capsule_model())
         posed = model.pose(walk_poses(model, 1)[0])
         np.testing.assert_array_equal(skirt_row_weights(model, posed, np.arange(5), TrackerSettings()), np.ones(5))
