@@ -18,6 +18,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..correspondence import mask_iou
+from ..kinematics.chain import KinematicChain
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, TiltPrior, solve_pose
@@ -75,6 +76,31 @@ def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
     w[:3] = settings.prior_root_rotation_weight
     w[3:6] = settings.prior_root_weight
     return w
+
+
+def hip_rotation_dofs(chain: KinematicChain) -> list[int]:
+    """Pose-vector indices of the hips' rotations about the thighs' long axes: the third DoF of each
+    three-DoF child of the root (core.rig.subject_chain: flexion, abduction, rotation)."""
+    root = chain.names[0]
+    return [6 + int(np.flatnonzero(chain.dof_joint == i)[2]) for i, j in enumerate(chain.joints)
+            if j.parent == root and len(j.axes) == 3]
+
+
+def tracking_prior(model: BodyModel, settings: TrackerSettings, pull: np.ndarray) -> TemporalPrior | None:
+    """The temporal prior towards ``pull`` ((P,) pose); with a skirt, the hips' long-axis rotations are also
+    pulled towards the rest pose by ``settings.hip_rotation_neutral_weight`` (the two quadratic pulls combined
+    into one: weights summed, target their weighted mean). Under a skirt a hidden thigh's rotation is seen only
+    through the knee's bend, and a small spurious bend lets it wander to its limit; None without any weight."""
+    weights = prior_weights(model, settings)
+    pose = pull.copy()
+    if model.skirt is not None and settings.hip_rotation_neutral_weight > 0:
+        idx = hip_rotation_dofs(model.chain)
+        total = weights[idx] + settings.hip_rotation_neutral_weight
+        pose[idx] = weights[idx] * pull[idx] / total  # the rest pose's angle is 0
+        weights[idx] = total
+    if not np.any(weights > 0):
+        return None
+    return TemporalPrior(pose=pose, weights=weights, tilt=upright_prior(model, settings))
 
 
 def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None],
@@ -211,10 +237,7 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
                   for ci, im in enumerate(images)]
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
-    weights = prior_weights(model, settings)
-    pull = x_pred if prior_pose is None else prior_pose
-    prior = TemporalPrior(pose=pull.copy(), weights=weights, tilt=upright_prior(model, settings)) \
-        if np.any(weights > 0) else None
+    prior = tracking_prior(model, settings, x_pred if prior_pose is None else prior_pose)
     posed = pose_model(model, x_pred, cloth, timer)
     iterations = 0
     targets: list[views.ViewTarget | None] = []

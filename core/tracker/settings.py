@@ -28,6 +28,10 @@ class TrackerSettings:
             distances in pixels.
         neutral_weight: on the first frame (no history) a pull of the joint angles towards the rest pose,
             px^2 per rad^2, so that what the silhouettes cannot show stays anatomically neutral.
+        hip_rotation_neutral_weight: with a skirt, on every frame a pull of the hips' rotations about the
+            thighs' long axes towards the rest pose, px^2 per rad^2 (core.tracker.frame.tracking_prior): the
+            skirt hides the thighs, and a spurious knee bend let the standing leg's rotation run to its limit
+            (dance 240 frames: 18 lost frames without, none with 1000; 300: one).
         start_min_frames, start_max_frames, start_margin: without a start pose the automatic first-frame
             guesses are tracked side by side until, after at least ``start_min_frames`` frames, one's mean
             silhouette error is lower by ``start_margin`` than the other's, or for ``start_max_frames``
@@ -84,6 +88,7 @@ class TrackerSettings:
     prior_root_rotation_weight: float = 10.0
     prior_root_weight: float = 10.0
     neutral_weight: float = 50.0
+    hip_rotation_neutral_weight: float = 1000.0
     start_min_frames: int = 3
     start_max_frames: int = 20
     start_margin: float = 0.02

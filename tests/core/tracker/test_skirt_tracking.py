@@ -15,8 +15,9 @@ from .capsule_scene import backgrounds, capsule_model, ring_cameras, walk_poses
 from .test_track import knee_errors_deg, rough_start
 
 
-def skirted(model: BodyModel) -> BodyModel:
-    grid = skirt_from_measures(0.85, 1.6, 0.5, rings=12, columns=32, waist_height=-0.05)
+def skirted(model: BodyModel, length: float = 0.5) -> BodyModel:
+    """The capsule subject in a skirt from measures; the default length (0.5 m) hides the knees too."""
+    grid = skirt_from_measures(0.85, 1.6, length, rings=12, columns=32, waist_height=-0.05)
     T = pelvis_rest_frame([0, 0, 1.0], [0, -1.0, 0], [0, 0, 1.0])
     skirt = SkirtModel.build(model.skin, model.faces, grid, T)
     return BodyModel(skin=model.skin, faces=model.faces, bone_of_joint=model.bone_of_joint, skirt=skirt)
@@ -77,7 +78,10 @@ class TestSkirtModelDrape:
 
 class TestTrackWithSkirt:
     def test_cloth_model_tracks_a_skirted_walk(self):
-        model = skirted(capsule_model())
+        # A skirt to just above the knees: the capsule subject has no torso, so with its knees hidden too the
+        # hips are not determined (measured with the 0.5 m skirt: hip flexion 30-50 deg off in 4 frames even from
+        # the true start, with or without the hip-rotation prior; knee errors 2-28 deg depending on the start).
+        model = skirted(capsule_model(), length=0.35)
         cams = ring_cameras()
         plates = backgrounds(cams)
         truth = walk_poses(model, 4)
@@ -85,27 +89,32 @@ class TestTrackWithSkirt:
         frames = {k + 1: render_skirted(model, cams, plates, x, wind, seed=k) for k, x in enumerate(truth)}
         # The footage here is rendered from the kinematic draping itself, so its free waist cloth is exact and
         # carries full weight (the default's 0.2 is for physical cloth, which swings where the draping does not;
-        # measured here with 0.2: 13.3 deg, with 0.5: 5.1 deg, with full weight 1.9 deg).
+        # measured on the 0.5 m skirt: knee 13.3 deg with 0.2, 5.1 with 0.5, 1.9 with full weight).
         settings = TrackerSettings(segment=False, icp_iterations=6, skirt_waist_weight=None)
         start = rough_start(model, truth[0])
         results = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
                              start_pose=start))
         err = knee_errors_deg(model, [r.pose for r in results], truth)
+        hips = [model.chain.layout.index(n) for n in ("thigh.L:0", "thigh.R:0")]
+        hip_err = np.rad2deg(np.abs(np.array([r.pose[hips] - x[hips] for r, x in zip(results, truth)])))
         iou = np.array([r.iou for r in results])
         bare = list(track(capsule_only(model), cams, lambda f: frames[f], list(frames), settings, plates=plates,
                           start_pose=start))
         bare_err = knee_errors_deg(model, [r.pose for r in bare], truth)
+        bare_hip_err = np.rad2deg(np.abs(np.array([r.pose[hips] - x[hips] for r, x in zip(bare, truth)])))
         bare_iou = np.array([r.iou for r in bare])
-        print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "IoU", iou.mean().round(3),
-              "| without: ", np.round(bare_err, 2).tolist(), "IoU", bare_iou.mean().round(3),
+        print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "hip", np.round(hip_err, 1).tolist(),
+              "IoU", iou.mean().round(3),
+              "| without: ", np.round(bare_err, 2).tolist(), "hip", np.round(bare_hip_err, 1).tolist(),
+              "IoU", bare_iou.mean().round(3),
               "| winds", [(round(wind_heading(r.skirt.wind)), r.skirt.wind.force_deg) if r.skirt.wind else None
                           for r in results])
         assert all(r.skirt is not None for r in results)
-        # Measured 4.65 deg mean (the knees are hidden under the skirt; re-draping after each pose step is
-        # not smooth in the pose, so the fit settles a few degrees off even from the true pose) against
-        # 35-50 deg without the cloth model, whose legs are dragged out to the skirt's outline.
+        # Measured: knee 1.69 deg, hip flexion 3.2 deg mean with the cloth model; without it the knees (in view)
+        # are as good (1.25) but the hips are 31-43 deg off: the thighs are dragged out to the skirt's outline.
         assert err.mean() < 5.0
-        assert bare_err.mean() > 3 * err.mean()
+        assert hip_err.mean() < 6.0
+        assert bare_hip_err.mean() > 3 * hip_err.mean()
         assert iou.mean() > bare_iou.mean() + 0.03
         assert all(r.timings.get("drape", 0) > 0 for r in results)
 
