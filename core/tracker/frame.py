@@ -18,7 +18,6 @@ import numpy as np
 
 from ..camera import Camera
 from ..correspondence import mask_iou
-from ..kinematics.chain import KinematicChain
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, TiltPrior, solve_pose
@@ -26,7 +25,7 @@ from ..cloth import Wind
 from . import views
 from .consistent_masks import temporal_vote
 from .model import BodyModel, PosedModel
-from .pelvis_tilt import tilt_dofs, tilted
+from .pelvis_tilt import hip_dofs, tilt_dofs, tilted
 from .skirt_model import ClothState
 from .result import FrameResult
 from .settings import TrackerSettings
@@ -78,14 +77,6 @@ def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
     return w
 
 
-def hip_rotation_dofs(chain: KinematicChain) -> list[int]:
-    """Pose-vector indices of the hips' rotations about the thighs' long axes: the third DoF of each
-    three-DoF child of the root (core.rig.subject_chain: flexion, abduction, rotation)."""
-    root = chain.names[0]
-    return [6 + int(np.flatnonzero(chain.dof_joint == i)[2]) for i, j in enumerate(chain.joints)
-            if j.parent == root and len(j.axes) == 3]
-
-
 def tracking_prior(model: BodyModel, settings: TrackerSettings, pull: np.ndarray) -> TemporalPrior | None:
     """The temporal prior towards ``pull`` ((P,) pose); with a skirt, the hips' long-axis rotations are also
     pulled towards the rest pose by ``settings.hip_rotation_neutral_weight`` (the two quadratic pulls combined
@@ -94,7 +85,7 @@ def tracking_prior(model: BodyModel, settings: TrackerSettings, pull: np.ndarray
     weights = prior_weights(model, settings)
     pose = pull.copy()
     if model.skirt is not None and settings.hip_rotation_neutral_weight > 0:
-        idx = hip_rotation_dofs(model.chain)
+        idx = hip_dofs(model.chain, 2)
         total = weights[idx] + settings.hip_rotation_neutral_weight
         pose[idx] = weights[idx] * pull[idx] / total  # the rest pose's angle is 0
         weights[idx] = total

@@ -14,22 +14,29 @@ from ..kinematics.chain import KinematicChain
 from ..kinematics.twist import exp_so3
 
 
+def hip_dofs(chain: KinematicChain, slot: int) -> list[int]:
+    """Pose-vector indices of DoF ``slot`` of each hip: the hips are the root's children with three DoFs
+    (core.rig.subject_chain: 0 flexion, 1 abduction, 2 rotation about the thigh's long axis)."""
+    root = chain.names[0]
+    return [6 + int(np.flatnonzero(chain.dof_joint == i)[slot]) for i, j in enumerate(chain.joints)
+            if j.parent == root and len(j.axes) == 3]
+
+
 def tilt_dofs(chain: KinematicChain) -> tuple[np.ndarray, list[int], list[float]] | None:
     """(rest world axis (3,), the hips' flexion DoF indices, their signs along that axis) or None.
 
-    The hips are the root's children with three DoFs; their first DoF (applied first in the pelvis frame)
-    must be parallel to one axis for a tilt to be compensated exactly.
+    The hips (:func:`hip_dofs`) must be two, and their first DoF (applied first in the pelvis frame) parallel
+    to one axis for a tilt to be compensated exactly.
     """
-    root = chain.names[0]
-    hips = [i for i, j in enumerate(chain.joints) if j.parent == root and len(j.axes) == 3]
-    if len(hips) != 2:
+    flexions = hip_dofs(chain, 0)
+    if len(flexions) != 2:
         return None
-    first = [int(np.flatnonzero(chain.dof_joint == h)[0]) for h in hips]
+    first = [p - 6 for p in flexions]
     axis = chain.dof_axes[first[0]] / np.linalg.norm(chain.dof_axes[first[0]])
     signs = [float(np.dot(chain.dof_axes[d], axis)) for d in first]
     if min(abs(s) for s in signs) < 0.999:
         return None
-    return axis, [6 + d for d in first], [float(np.sign(s)) for s in signs]
+    return axis, flexions, [float(np.sign(s)) for s in signs]
 
 
 def tilted(chain: KinematicChain, x: np.ndarray, degrees: float) -> np.ndarray | None:

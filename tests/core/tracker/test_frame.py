@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.core.tracker.frame import (StageTimer, hip_rotation_dofs, plate_differences, prior_weights, segment_all,
-                                        tracking_prior)
+from drapecap.core.tracker.frame import StageTimer, plate_differences, prior_weights, segment_all, tracking_prior
 from drapecap.core.tracker.settings import TrackerSettings
 
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras
@@ -52,14 +51,6 @@ class TestSegmentAllTransientFilter:
 
     def test_without_plates_there_is_nothing_to_compare(self):
         assert plate_differences([np.zeros((4, 4, 3), np.uint8)], None) is None
-
-
-class TestHipRotationDofs:
-    def test_the_third_dof_of_each_hip(self):
-        model = capsule_model()
-        idx = hip_rotation_dofs(model.chain)
-        assert idx == [8, 14]
-        assert [model.chain.layout.names[i] for i in idx] == ["thigh.L:2", "thigh.R:2"]
 
 
 class TestTrackingPrior:

@@ -7,7 +7,7 @@ import pytest
 
 from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.kinematics.twist import log_so3
-from drapecap.core.tracker.pelvis_tilt import tilt_dofs, tilted
+from drapecap.core.tracker.pelvis_tilt import hip_dofs, tilt_dofs, tilted
 
 
 @pytest.fixture
@@ -22,6 +22,13 @@ def walking_pose(chain) -> np.ndarray:
     lo, hi = chain.limits.T
     x[6:] = lo + (hi - lo) * rng.uniform(0.3, 0.7, len(lo))
     return x
+
+
+class TestHipDofs:
+    def test_flexion_and_long_axis_rotation_of_each_hip(self, chain):
+        assert hip_dofs(chain, 0) == [6, 12]
+        assert hip_dofs(chain, 2) == [8, 14]
+        assert [chain.layout.names[i] for i in hip_dofs(chain, 2)] == ["thigh.L:2", "thigh.R:2"]
 
 
 class TestTiltDofs:

@@ -12,7 +12,7 @@ from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_res
 from drapecap.core.tracker.track import track
 
 from .capsule_scene import backgrounds, capsule_model, ring_cameras, walk_poses
-from .test_track import knee_errors_deg, rough_start
+from .test_track import hip_flexion_errors_deg, knee_errors_deg, rough_start
 
 
 def skirted(model: BodyModel, length: float = 0.5) -> BodyModel:
@@ -95,13 +95,12 @@ class TestTrackWithSkirt:
         results = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
                              start_pose=start))
         err = knee_errors_deg(model, [r.pose for r in results], truth)
-        hips = [model.chain.layout.index(n) for n in ("thigh.L:0", "thigh.R:0")]
-        hip_err = np.rad2deg(np.abs(np.array([r.pose[hips] - x[hips] for r, x in zip(results, truth)])))
+        hip_err = hip_flexion_errors_deg(model, [r.pose for r in results], truth)
         iou = np.array([r.iou for r in results])
         bare = list(track(capsule_only(model), cams, lambda f: frames[f], list(frames), settings, plates=plates,
                           start_pose=start))
         bare_err = knee_errors_deg(model, [r.pose for r in bare], truth)
-        bare_hip_err = np.rad2deg(np.abs(np.array([r.pose[hips] - x[hips] for r, x in zip(bare, truth)])))
+        bare_hip_err = hip_flexion_errors_deg(model, [r.pose for r in bare], truth)
         bare_iou = np.array([r.iou for r in bare])
         print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "hip", np.round(hip_err, 1).tolist(),
               "IoU", iou.mean().round(3),

@@ -11,10 +11,18 @@ from drapecap.core.tracker.track import initial_pose, track
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras, walk_poses
 
 
+def dof_errors_deg(model, poses, truth, names):
+    """(frames, len(names)) absolute errors of the named DoFs, degrees."""
+    idx = [model.chain.layout.index(n) for n in names]
+    return np.array([np.rad2deg(np.abs(p[idx] - t[idx])) for p, t in zip(poses, truth)])
+
+
 def knee_errors_deg(model, poses, truth):
-    lay = model.chain.layout
-    ks = [lay.index("shin.L:0"), lay.index("shin.R:0")]
-    return np.array([np.rad2deg(np.abs(p[ks] - t[ks])) for p, t in zip(poses, truth)])
+    return dof_errors_deg(model, poses, truth, ("shin.L:0", "shin.R:0"))
+
+
+def hip_flexion_errors_deg(model, poses, truth):
+    return dof_errors_deg(model, poses, truth, ("thigh.L:0", "thigh.R:0"))
 
 
 def rough_start(model, x, seed=0):
