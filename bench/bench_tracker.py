@@ -116,7 +116,8 @@ def _skirt_truth(take: Path, spec: dict, session):
 
 def skirt_errors(results, coords, frames, vertices, tris) -> dict:
     """Mean distance (mm) of the draped skirt, carried to the skirt mesh's vertices, from the physically
-    simulated one: per vertex (same vertex) and surface to surface (symmetric nearest point); one draping's ms."""
+    simulated one: per vertex (same vertex) and surface to surface (symmetric nearest point); one draping's ms
+    (each frame's final draping: mean and slowest)."""
     from drapecap.core.mesh import exact_distance
     from drapecap.core.cloth.transfer import interpolate_grid
 
@@ -131,7 +132,7 @@ def skirt_errors(results, coords, frames, vertices, tris) -> dict:
         surface.append(0.5 * (exact_distance(draped, true, tris).mean() + exact_distance(true, draped, tris).mean()))
         drape_ms.append(1000 * r.skirt.result.times.get("total", np.nan))
     return {"skirt_vertex_mm": 1000 * float(np.mean(per_vertex)), "skirt_surface_mm": 1000 * float(np.mean(surface)),
-            "drape_ms": float(np.mean(drape_ms))}
+            "drape_ms": float(np.mean(drape_ms)), "drape_ms_max": float(np.max(drape_ms))}
 
 
 def parse_setting(text: str, defaults=None) -> tuple[str, object]:

@@ -32,7 +32,7 @@ def print_table(rows: dict[str, dict], stages: bool = True) -> None:
         head += [f"{s} s" for s in STAGES[:-1]]
     skirt = any("skirt_vertex_mm" in r for r in rows.values())
     if skirt:
-        head += ["skirt vertex error (mm)", "skirt surface distance (mm)", "one draping (ms)"]
+        head += ["skirt vertex error (mm)", "skirt surface distance (mm)", "one draping mean / max (ms)"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for name, r in rows.items():
@@ -42,6 +42,6 @@ def print_table(rows: dict[str, dict], stages: bool = True) -> None:
             cells += [f"{r.get('t_' + s, float('nan')):.3f}" for s in STAGES[:-1]]
         if skirt:
             cells += [f"{r.get('skirt_vertex_mm', float('nan')):.1f}", f"{r.get('skirt_surface_mm', float('nan')):.1f}",
-                      f"{r.get('drape_ms', float('nan')):.1f}"]
+                      f"{r.get('drape_ms', float('nan')):.1f} / {r.get('drape_ms_max', float('nan')):.1f}"]
         print("| " + " | ".join(cells) + " |")
     print(f"\nmachine: {platform.machine()}, {os.cpu_count()} cores, Python {sys.version.split()[0]}", flush=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -77,6 +78,14 @@ class BodyModel:
     @property
     def chain(self) -> KinematicChain:
         return self.skin.chain
+
+    @cached_property
+    def root_bound(self) -> np.ndarray:
+        """(N,) bool: body vertices bound mostly (blend weight >= 1/2) to the chain's root joint: the pelvis and
+        what moves rigidly with it (core.rig.skin adds the weights of the bones of the pelvis's segment, such
+        as the spine, to the pelvis)."""
+        skin = self.skin
+        return np.where(skin.influence_joints == 0, skin.influence_weights, 0.0).sum(axis=1) >= 0.5
 
     def posed(self, x: np.ndarray) -> tuple[ChainPose, np.ndarray]:
         """Forward kinematics of pose ``x`` and the (N, 3) posed vertices, metres."""

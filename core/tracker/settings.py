@@ -50,19 +50,30 @@ class TrackerSettings:
             start poses at the two best headings.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
             kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims).
+        pelvis_rim_weight: with a skirt, weight of correspondences on body vertices bound to the pelvis
+            (core.tracker.model.BodyModel.root_bound: the lower torso above the waistband), the only visible
+            part of the pelvis whose tilt the skirt hides.
         skirt_waist_weight: the same for the skirt particles that hang from the pelvis (not from a leg);
             None = ``skirt_weight``. The free cloth below the waist swings (physical cloth lags, the kinematic
             draping does not), and its outline can only be matched by tilting the hidden pelvis, with both
             hips turned back: 0.2 (measured from the true pose, knee-up frames 105-135: hip flexion within
             5 deg throughout, against a drift to 18 deg with 1.0).
         wind_search_rounds: rounds of the wind search after each pose fit when the model has a skirt (0: no
-            wind); wind_turn_deg / wind_force_step_deg: its initial direction and force steps, degrees.
+            wind); wind_turn_deg / wind_force_step_deg: its initial direction and force steps, degrees;
+            wind_max_force_deg: the largest force angle tried. The kinematic draping lays a skirt less far
+            over a raised thigh than physical cloth lies, and a strong wind lifted the draped skirt's front
+            there instead, with the hidden pelvis tilted to match (knee-up: 45 deg of force from frame 163 on,
+            hips 6-9 deg too flexed; 20 deg, with ``pelvis_rim_weight`` 3: see docs/BENCHMARKS.md, session 6).
+        wind_min_gain: the silhouette error a wind (or tilt) trial must gain to be kept.
         tilt_search_deg, tilt_search_rounds: with a skirt, the pelvis tilt (both hips compensating, so the
             legs stay) searched after each fit with the silhouette error: first step in degrees (halved when
-            nothing improves) and rounds (core.tracker.pelvis_tilt); 0 degrees: no search. ``tilt_refit``: refit
-            the pose from a better tilt (measured on the knee-up from the true pose, frames 76-92: hip
-            flexion 4.54 deg without the search, 2.70 with it, 2.10 refitting but knee 1.06 vs 0.70 and
-            slower, so off by default).
+            nothing improves) and rounds (core.tracker.pelvis_tilt); 0 degrees: no search (measured on the
+            knee-up from the true pose, frames 76-92: hip flexion 4.54 deg without it, 2.70 with it; over 240
+            frames with this session's wind and pelvis weight it trades the tilt against the draped skirt's
+            front over a raised thigh: knee-up 3.99 deg with it, 2.55 without, but the knee bend, whose pelvis
+            tilts by up to 25 deg, 3.61 with it and 4.12 without; docs/BENCHMARKS.md, session 6).
+            ``tilt_refit``: refit the pose from a better tilt (2.10 on those frames, but knee 1.06 vs 0.70 and
+            slower, so off).
         transient_filter: keep each frame's segmentations within a few pixels of the previous frame's plate
             differences, so that what shows for one frame only (an occluder, a glitch, the paper's random
             boxes) is cut (with background plates); ``transient_radius``: how far the subject may move between
@@ -106,11 +117,12 @@ class TrackerSettings:
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
     skirt_weight: float = 1.0
+    pelvis_rim_weight: float = 3.0
     skirt_waist_weight: float | None = 0.2
     wind_search_rounds: int = 2
     wind_turn_deg: float = 45.0
     wind_force_step_deg: float = 10.0
-    wind_max_force_deg: float = 45.0
+    wind_max_force_deg: float = 20.0
     wind_min_gain: float = 1e-6
     tilt_search_deg: float = 8.0
     tilt_search_rounds: int = 3

@@ -109,8 +109,9 @@ class TestTrackWithSkirt:
               "| winds", [(round(wind_heading(r.skirt.wind)), r.skirt.wind.force_deg) if r.skirt.wind else None
                           for r in results])
         assert all(r.skirt is not None for r in results)
-        # Measured: knee 1.69 deg, hip flexion 3.2 deg mean with the cloth model; without it the knees (in view)
-        # are as good (1.25) but the hips are 31-43 deg off: the thighs are dragged out to the skirt's outline.
+        # Measured: knee 1.41 deg, hip flexion 2.2 deg mean with the cloth model (1.69 / 3.2 with winds up to
+        # 45 deg and no extra pelvis weight); without it the knees (in view) are as good (1.25) but the hips are
+        # 31-43 deg off: the thighs are dragged out to the skirt's outline.
         assert err.mean() < 5.0
         assert hip_err.mean() < 6.0
         assert bare_hip_err.mean() > 3 * hip_err.mean()
@@ -146,13 +147,43 @@ class TestSkirtRowWeights:
         joints = posed.skirt.joints
         waist = int(np.flatnonzero(joints == model.skirt.root_joint)[0])
         leg = int(np.flatnonzero(joints != model.skirt.root_joint)[0])
-        idx = np.array([0, n - 1, n + waist, n + leg])
-        w = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=0.2))
-        np.testing.assert_array_equal(w, [1.0, 1.0, 0.2, 0.7])
-        same = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=None))
+        pelvis = int(np.flatnonzero(model.skin.influence_joints[:, 0] == 0)[0])
+        thigh = int(np.flatnonzero(model.skin.influence_joints[:, 0] == 1)[0])
+        idx = np.array([thigh, pelvis, n + waist, n + leg])
+        w = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=0.2,
+                                                                 pelvis_rim_weight=3.0))
+        np.testing.assert_array_equal(w, [1.0, 3.0, 0.2, 0.7])
+        same = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=None,
+                                                                    pelvis_rim_weight=1.0))
         np.testing.assert_array_equal(same, [1.0, 1.0, 0.7, 0.7])
 
-    def test_without_skirt_rows_all_ones(self):
+    def test_body_rows_weight_only_the_pelvis(self):
         model = skirted(capsule_model())
         posed = model.pose(walk_poses(model, 1)[0])
-        np.testing.assert_array_equal(skirt_row_weights(model, posed, np.arange(5), TrackerSettings()), np.ones(5))
+        legs = np.flatnonzero(model.skin.influence_joints[:, 0] != 0)[:5]
+        np.testing.assert_array_equal(skirt_row_weights(model, posed, legs, TrackerSettings()), np.ones(5))
+        both = np.r_[legs, np.flatnonzero(model.skin.influence_joints[:, 0] == 0)[:2]]
+        w = skirt_row_weights(model, posed, both, TrackerSettings(pelvis_rim_weight=2.5))
+        np.testing.assert_array_equal(w, [1.0] * 5 + [2.5] * 2)
+
+
+class TestSearchPelvisTilt:
+    def test_a_wrong_tilt_is_turned_back(self):
+        from drapecap.core.tracker import views
+        from drapecap.core.tracker.frame import StageTimer, search_pelvis_tilt, silhouette_error, silhouette_ious
+        from drapecap.core.tracker.pelvis_tilt import tilted
+
+        model = skirted(capsule_model(), length=0.35)
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 1)[0]
+        images = render_skirted(model, cams, plates, truth, None)
+        targets = [views.target_from_mask(views.foreground_mask(im, pl)) for im, pl in zip(images, plates)]
+        timer = StageTimer()
+        wrong = model.pose(model.chain.clamp(tilted(model.chain, truth, 12.0)))
+        ious = silhouette_ious(model, cams, targets, wrong, timer)
+        settings = TrackerSettings(segment=False, tilt_search_deg=8.0, tilt_search_rounds=3)
+        best, best_ious, _ = search_pelvis_tilt(model, cams, targets, wrong, ious, None, settings, timer)
+        assert silhouette_error(best_ious) < silhouette_error(ious)
+        # tilts tried: 12 - 8 = 4 deg, then 4 - 4 = 0: back to the truth's pelvis
+        assert np.abs(best.x[:3] - truth[:3]).max() < np.abs(wrong.x[:3] - truth[:3]).max() / 2
