@@ -2,6 +2,10 @@
 
 import sys
 
-from .cli import main
+from .core.threads import single_threaded_blas
+
+single_threaded_blas()  # before anything imports numpy
+
+from .cli import main  # noqa: E402
 
 sys.exit(main())

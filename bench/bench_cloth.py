@@ -16,7 +16,11 @@ import os
 import time
 from dataclasses import replace
 
-import numpy as np
+from drapecap.core.threads import single_threaded_blas
+
+single_threaded_blas()  # before numpy loads
+
+import numpy as np  # noqa: E402
 
 from drapecap.core.cloth import CollisionBody, DrapeParams, SurfaceSampler, Wind, drape_skirt, skirt_from_measures
 from drapecap.core.cloth.primitives import capped_cylinder_sd, legs_body

@@ -17,7 +17,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
+from drapecap.core.threads import single_threaded_blas
+
+single_threaded_blas()  # before numpy loads
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_tracker import parse_setting  # noqa: E402

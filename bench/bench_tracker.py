@@ -16,7 +16,11 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
+from drapecap.core.threads import single_threaded_blas
+
+single_threaded_blas()  # before numpy loads
+
+import numpy as np  # noqa: E402
 
 STEADY_AFTER = 5
 

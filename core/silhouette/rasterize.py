@@ -5,7 +5,7 @@ than clipped, so a mesh that reaches behind the camera loses those triangles fro
 Vertices are projected with lens distortion and each triangle is filled with straight edges, which is
 exact for pinhole cameras and accurate to the distortion's curvature over one triangle otherwise. Pixel
 centres are on integers (OpenCV); a pixel is inside when its centre is inside (or on the edge of) one of
-the triangles, tested exactly with edge functions, one run of pixels per triangle row. (cv2.fillConvexPoly, used before, fills every pixel
+the triangles, tested exactly against the triangle's edges, one run of pixels per triangle row. (cv2.fillConvexPoly, used before, fills every pixel
 whose centre lies in the polygon grown by half a pixel, a 0.5 px outward bias, and costs one call per
 triangle.)
 """
@@ -48,32 +48,34 @@ def faces_in_front(faces: np.ndarray, depth: np.ndarray, near: float) -> np.ndar
 def fill_triangles(uv: np.ndarray, faces: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     """(H, W) bool union of the (M, 3) triangles over (N, 2) pixel vertices; ``size`` = (w, h).
 
-    A pixel is inside when its centre (integer coordinates) is inside or on the edge of a triangle. Each
-    triangle's pixel rows are cut analytically by its three edge functions into one run of pixels; the
-    runs of all triangles are summed as +1 / -1 steps and integrated along the rows (vectorised over the
-    triangles, grouped by their number of rows).
+    A pixel is inside when its centre (integer coordinates) is inside or on the edge of a triangle. With
+    its vertices sorted by row, each triangle's pixel rows lie between its long edge (top to bottom vertex)
+    and one of its two short edges, which gives one run of pixels per row; the runs of all triangles are
+    summed as +1 / -1 steps and integrated along the rows (vectorised over the triangles, grouped by their
+    number of rows).
     """
     w, h = size
     out = np.zeros((h, w), bool)
     if not len(faces):
         return out
     tri = np.asarray(uv, np.float64)[np.asarray(faces)]                 # (M, 3, 2)
-    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
-    area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    tri = np.take_along_axis(tri, np.argsort(tri[:, :, 1], axis=1)[:, :, None], axis=1)
+    tops = tri.reshape(-1, 6)                                            # top, middle, bottom (u, v)
+    tx, ty, mx, my, bx, by = tops.T
     with np.errstate(invalid="ignore"):
-        lo, hi = tri.min(axis=1), tri.max(axis=1)
-        v0 = np.maximum(np.ceil(lo[:, 1]), 0.0)
-        v1 = np.minimum(np.floor(hi[:, 1]), h - 1.0)
-        ok = np.isfinite(area) & (area != 0) & (v1 >= v0) & (hi[:, 0] >= 0) & (lo[:, 0] <= w - 1)
+        area = (bx - tx) * (my - ty) - (by - ty) * (mx - tx)
+        lo = np.minimum(np.minimum(tx, mx), bx)
+        hi = np.maximum(np.maximum(tx, mx), bx)
+        v0 = np.maximum(np.ceil(ty), 0.0)
+        v1 = np.minimum(np.floor(by), h - 1.0)
+        ok = np.isfinite(area) & (area != 0) & (v1 >= v0) & (hi >= 0) & (lo <= w - 1)
     if not ok.any():
         return out
-    tri, area, v0, v1 = tri[ok], area[ok], v0[ok], v1[ok]
-    swap = area < 0  # make every triangle counter-clockwise in (u, v) so inside = all edge functions >= 0
-    tri[swap, 1], tri[swap, 2] = tri[swap, 2].copy(), tri[swap, 1].copy()
+    tops, v0, v1 = tops[ok], v0[ok], v1[ok]
     rows = (v1 - v0 + 1).astype(np.intp)
     # canvas: the pixel box of the triangles; runs are +1 / -1 steps on it, integrated along its rows
-    x0 = int(max(0.0, np.floor(tri[:, :, 0].min())))
-    x1 = int(min(w - 1.0, np.ceil(tri[:, :, 0].max())))
+    x0 = int(max(0.0, np.floor(lo[ok].min())))
+    x1 = int(min(w - 1.0, np.ceil(hi[ok].max())))
     y0, y1 = int(v0.min()), int(v1.max())
     cw = x1 - x0 + 2
     starts, ends = [], []
@@ -84,7 +86,7 @@ def fill_triangles(uv: np.ndarray, faces: np.ndarray, size: tuple[int, int]) -> 
         step = max(1, _CHUNK // size_class)
         for k in range(0, len(sel), step):
             i = sel[k:k + step]
-            s, e = _runs(tri[i], v0[i], v1[i], size_class, x0, x1, y0, cw)
+            s, e = _runs(tops[i], v0[i], v1[i], size_class, x0, x1, y0, cw)
             starts.append(s)
             ends.append(e)
     n = (y1 - y0 + 1) * cw
@@ -97,28 +99,33 @@ _ROW_CLASSES = (2, 4, 8, 16, 32, 64)  # row-count classes of the vectorised fill
 _CHUNK = 1 << 18  # triangle rows per numpy pass
 
 
-def _runs(tri: np.ndarray, v0: np.ndarray, v1: np.ndarray, n_rows: int, x0: int, x1: int, y0: int, cw: int
+def _edge_slope(px: np.ndarray, py: np.ndarray, qx: np.ndarray, qy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """du / dv of the edges p -> q (qy >= py) and their tolerance in u: pixel centres within it of a shared
+    edge count as inside on both sides (inf / nan for horizontal edges, never used)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = (qx - px) / (qy - py)
+    return slope, 1e-9 * (1.0 + np.abs(slope))
+
+
+def _runs(tops: np.ndarray, v0: np.ndarray, v1: np.ndarray, n_rows: int, x0: int, x1: int, y0: int, cw: int
           ) -> tuple[np.ndarray, np.ndarray]:
-    """Flat canvas indices (rows of ``cw``, from pixel (x0, y0)) where the pixel runs of the (n, 3, 2)
-    counter-clockwise triangles' rows v0..v1 (at most ``n_rows`` each) start, and one past where they end."""
+    """Flat canvas indices (rows of ``cw``, from pixel (x0, y0)) where the pixel runs of the (n, 6)
+    triangles (top, middle, bottom vertex as u, v) in rows v0..v1 (at most ``n_rows`` each) start, and one
+    past where they end."""
+    tx, ty, mx, my, bx, by = (c[:, None] for c in tops.T)
     V = v0[:, None] + np.arange(n_rows, dtype=np.float64)[None, :]       # (n, rows) pixel-centre rows
     live = V <= v1[:, None]
-    left = np.full(V.shape, -np.inf)
-    right = np.full(V.shape, np.inf)
-    for e in range(3):
-        p, q = tri[:, e], tri[:, (e + 1) % 3]
-        ex, ey = (q[:, 0] - p[:, 0])[:, None], (q[:, 1] - p[:, 1])[:, None]
-        # inside this edge: ex (V - py) - ey (u - px) >= 0, linear in u
-        A = ex * (V - p[:, 1, None]) + ey * p[:, 0, None]
-        tol = 1e-9 * (np.abs(ex) + np.abs(ey))  # pixel centres on a shared edge stay inside one side
-        with np.errstate(divide="ignore", invalid="ignore"):
-            bound = A / ey
-            slack = tol / np.abs(ey)
-        left = np.where(ey < 0, np.maximum(left, bound - slack), left)
-        right = np.where(ey > 0, np.minimum(right, bound + slack), right)
-        live &= (ey != 0) | (A >= -tol)
-    us = np.maximum(np.ceil(left), x0)
-    ue = np.minimum(np.floor(right), x1)
+    k_long, tol_long = _edge_slope(tx, ty, bx, by)
+    k_top, tol_top = _edge_slope(tx, ty, mx, my)
+    k_bottom, tol_bottom = _edge_slope(mx, my, bx, by)
+    upper = V < my  # the short edge of a row: top -> middle above the middle vertex, middle -> bottom below
+    flat = by <= my  # no edge below the middle vertex: its row ends at the middle vertex
+    with np.errstate(invalid="ignore"):
+        u_long = tx + (V - ty) * k_long
+        u_short = np.where(upper, tx + (V - ty) * k_top, np.where(flat, mx, mx + (V - my) * k_bottom))
+        tol_short = np.where(upper, tol_top, np.where(flat, 0.0, tol_bottom))
+    us = np.maximum(np.ceil(np.minimum(u_long - tol_long, u_short - tol_short)), x0)
+    ue = np.minimum(np.floor(np.maximum(u_long + tol_long, u_short + tol_short)), x1)
     live &= us <= ue
     row = (V[live].astype(np.intp) - y0) * cw - x0
     return row + us[live].astype(np.intp), row + ue[live].astype(np.intp) + 1

@@ -245,7 +245,8 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
         # the wind is searched with the pose fixed, then the next alternation fits the pose with it
         if model.skirt is not None and settings.wind_search_rounds > 0 and (k < outer - 1 or outer == 1):
             posed, ious = estimate_wind(model, cameras, targets, posed, ious, settings, timer)
-        if model.skirt is not None and settings.tilt_search_deg > 0:
+        tilt_here = k >= outer - settings.tilt_search_alternations  # the last alternations only
+        if model.skirt is not None and settings.tilt_search_deg > 0 and tilt_here:
             posed, ious, it = search_pelvis_tilt(model, cameras, targets, posed, ious, prior, settings, timer)
             iterations += it
     error = silhouette_error(ious)

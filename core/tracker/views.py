@@ -92,8 +92,9 @@ def segment_view(image: np.ndarray, prior_mask: np.ndarray, plate: np.ndarray | 
 
 
 def plate_difference(image: np.ndarray, plate: np.ndarray) -> np.ndarray:
-    """(H, W) int16 largest absolute channel difference of a (H, W, 3) uint8 image from its clean plate."""
-    return np.abs(image.astype(np.int16) - plate.astype(np.int16)).max(axis=2)
+    """(H, W) uint8 largest absolute channel difference of a (H, W, 3) uint8 image from its clean plate."""
+    d = cv2.absdiff(np.asarray(image, np.uint8), np.asarray(plate, np.uint8))
+    return np.maximum(np.maximum(d[..., 0], d[..., 1]), d[..., 2])
 
 
 def broken_view(image: np.ndarray, plate: np.ndarray | None, fraction: float, threshold: float = 18.0) -> bool:
@@ -110,8 +111,7 @@ def broken_view(image: np.ndarray, plate: np.ndarray | None, fraction: float, th
         return False
     if structure_changed(image, plate) > fraction:
         return True
-    diff = plate_difference(image, plate)
-    return float((cv2.medianBlur(diff.astype(np.uint8), 5) > threshold).mean()) > fraction
+    return float((cv2.medianBlur(plate_difference(image, plate), 5) > threshold).mean()) > fraction
 
 
 def structure_changed(image: np.ndarray, plate: np.ndarray, window: int = 15, min_std: float = 2.0,
@@ -120,17 +120,44 @@ def structure_changed(image: np.ndarray, plate: np.ndarray, window: int = 15, mi
     ``min_std``) whose normalised cross-correlation with the image (5x5 median-filtered against impulse noise)
     is below ``min_correlation``: the subject and occluders cover some, a sheared or replaced image nearly all.
     Invariant to gain and offset (exposure). 0 when the plate has no texture."""
-    grey = lambda a: a.astype(np.float32).mean(axis=2) if a.ndim == 3 else a.astype(np.float32)
-    gi = cv2.medianBlur(grey(image).astype(np.uint8), 5).astype(np.float32)
-    gp = grey(plate)
-    box = lambda a: cv2.boxFilter(a, -1, (window, window))
-    mi, mp = box(gi), box(gp)
-    var_i, var_p = box(gi * gi) - mi * mi, box(gp * gp) - mp * mp
-    textured = var_p > min_std ** 2
+    gp, mp, var_p, textured = _plate_statistics(plate, window, min_std)
     if not textured.any():
         return 0.0
-    ncc = (box(gi * gp) - mi * mp) / np.sqrt(np.maximum(var_i, 1e-6) * np.maximum(var_p, 1e-6))
+    gi = cv2.medianBlur(_grey(image).astype(np.uint8), 5).astype(np.float32)
+    mi = _box(gi, window)
+    var_i = _box(gi * gi, window) - mi * mi
+    ncc = (_box(gi * gp, window) - mi * mp) / np.sqrt(np.maximum(var_i, 1e-6) * np.maximum(var_p, 1e-6))
     return float((ncc[textured] < min_correlation).mean())
+
+
+def _grey(a: np.ndarray) -> np.ndarray:
+    """(H, W) float32 mean of the channels (or the image itself when it has none)."""
+    return a.astype(np.float32).mean(axis=2) if a.ndim == 3 else a.astype(np.float32)
+
+
+def _box(a: np.ndarray, window: int) -> np.ndarray:
+    return cv2.boxFilter(a, -1, (window, window))
+
+
+_PLATE_CACHE: dict[tuple[int, int, float], tuple[np.ndarray, tuple]] = {}
+_PLATE_CACHE_SIZE = 16
+
+
+def _plate_statistics(plate: np.ndarray, window: int, min_std: float) -> tuple:
+    """The plate's grey image, its local means and variances and the textured mask, computed once per plate
+    array (a take's plates are the same arrays every frame; held here so that their ids stay theirs)."""
+    key = (id(plate), window, min_std)
+    hit = _PLATE_CACHE.get(key)
+    if hit is not None and hit[0] is plate:
+        return hit[1]
+    gp = _grey(plate)
+    mp = _box(gp, window)
+    var_p = _box(gp * gp, window) - mp * mp
+    stats = (gp, mp, var_p, var_p > min_std ** 2)
+    if len(_PLATE_CACHE) >= _PLATE_CACHE_SIZE:
+        _PLATE_CACHE.pop(next(iter(_PLATE_CACHE)))
+    _PLATE_CACHE[key] = (plate, stats)
+    return stats
 
 
 def foreground_mask(image: np.ndarray, plate: np.ndarray | None, threshold: float = 18.0,

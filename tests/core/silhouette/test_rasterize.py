@@ -41,6 +41,29 @@ class TestFillTriangles:
         b = fill_triangles(uv, np.array([[3, 4, 5]]), (100, 100))
         assert (both == (a | b)).all() and both[25, 25]
 
+    def test_matches_brute_force_pixel_centre_test(self):
+        """Random triangles (integer and half-pixel vertices put pixel centres exactly on edges and vertices,
+        flat tops and bottoms, shared edges) against a per-pixel test of the three edge functions."""
+        rng = np.random.default_rng(7)
+        vs, us = np.mgrid[0:30, 0:40].astype(float)
+        for trial in range(300):
+            n = int(rng.integers(1, 12))
+            uv = rng.integers(-5, 45, (3 * n, 2)).astype(float) if trial % 2 else \
+                np.round(rng.uniform(-10, 50, (3 * n, 2)) * 2) / 2
+            faces = rng.permutation(3 * n).reshape(n, 3)
+            expect = np.zeros((30, 40), bool)
+            for a, b, c in uv[faces]:
+                area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+                if area == 0:
+                    continue
+                if area < 0:
+                    b, c = c, b
+                inside = np.ones_like(expect)
+                for p, q in ((a, b), (b, c), (c, a)):  # exact: integer and half-integer coordinates
+                    inside &= (q[0] - p[0]) * (vs - p[1]) - (q[1] - p[1]) * (us - p[0]) >= 0
+                expect |= inside
+            assert (fill_triangles(uv, faces, (40, 30)) == expect).all(), trial
+
     def test_offscreen_and_empty(self):
         uv = np.array([[-50, -50], [-40, -50], [-50, -40]], float)
         assert not fill_triangles(uv, np.array([[0, 1, 2]]), (10, 10)).any()

@@ -58,3 +58,29 @@ class TestBrokenView:
 
     def test_without_a_plate_nothing_is_judged(self):
         assert not broken_view(np.zeros((10, 10, 3), np.uint8), None, 0.5)
+
+
+class TestPlateStatisticsCache:
+    def test_cached_plate_gives_what_a_fresh_copy_gives(self):
+        p = backgrounds(ring_cameras())[0]
+        img = p.copy()
+        img[60:200, 120:180] = [200, 40, 40]
+        first = structure_changed(img, p)
+        assert structure_changed(img, p) == first == structure_changed(img, p.copy())
+        assert 0.0 < first < 0.3
+
+    def test_another_plate_array_is_not_mistaken_for_a_cached_one(self):
+        p = backgrounds(ring_cameras())[0]
+        img = p.copy()
+        assert structure_changed(img, p) < 0.05
+        other = np.ascontiguousarray(p[:, ::-1])  # a different scene of the same size
+        assert structure_changed(img, other) > 0.5
+
+
+class TestPlateDifference:
+    def test_largest_absolute_channel_difference(self):
+        from drapecap.core.tracker.views import plate_difference
+        img = np.array([[[0, 10, 255], [7, 7, 7]]], np.uint8)
+        plate = np.array([[[5, 5, 0], [7, 9, 7]]], np.uint8)
+        d = plate_difference(img, plate)
+        assert d.dtype == np.uint8 and d.tolist() == [[255, 2]]
