@@ -40,9 +40,11 @@ class RimPoints:
 
 def front_facing(vertices: np.ndarray, faces: np.ndarray, center: np.ndarray) -> np.ndarray:
     """(M,) bool: the face normal (counter-clockwise winding, right hand) points towards ``center`` (3,)."""
-    a, b, c = (vertices[faces[:, i]] for i in range(3))
-    n = np.cross(b - a, c - a)
-    return np.einsum("ij,ij->i", n, center - a) > 0
+    a = vertices[faces[:, 0]]
+    e1, e2, d = vertices[faces[:, 1]] - a, vertices[faces[:, 2]] - a, center - a
+    # (e1 x e2) . d by components: a third of np.cross's time on (M, 3) arrays
+    return ((e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]) * d[:, 0] + (e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]) * d[:, 1]
+            + (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) * d[:, 2]) > 0
 
 
 def contour_generator_edges(topology: EdgeTopology, front: np.ndarray, kept: np.ndarray) -> np.ndarray:
