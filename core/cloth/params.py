@@ -34,6 +34,12 @@ class DrapeParams:
             waistband) once reconstraining of the free particles alone stalls: the contacts then
             slide over the skin (kept outside it) instead of holding the free cloth between them
             stretched; 0 = the paper's free-particles-only reconstraining.
+        ring_coupling_every, ring_coupling_sweeps: not in the paper: every this many kinematic
+            iterations, this many reconstraining sweeps of the free particles (0 = never, the paper's
+            draping). Kinematic draping moves each column on its own and only lowers particles, so on a
+            raised thigh the columns beside the one lying along it hang straight down, their rings many
+            times their rest length; sweeps between the iterations pull them up against the thigh into
+            the tent a physical skirt makes, and the iterations then lay them on it.
     """
 
     threshold: float = 0.01
@@ -49,6 +55,8 @@ class DrapeParams:
     up: np.ndarray = field(default_factory=lambda: WORLD_UP.copy())
     reconstrain_relaxation: float = 1.5  # new fields last: positional construction unchanged
     contact_slide: float = 0.5
+    ring_coupling_every: int = 0
+    ring_coupling_sweeps: int = 3
 
     def __post_init__(self) -> None:
         for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):
@@ -57,7 +65,7 @@ class DrapeParams:
                 raise ValueError(f"DrapeParams: {label} must be positive, got {v}")
         if self.max_stretch < 1.0:
             raise ValueError(f"DrapeParams: max_stretch must be >= 1, got {self.max_stretch}")
-        if self.iterations < 0 or self.reconstrain_iterations < 0:
+        if min(self.iterations, self.reconstrain_iterations, self.ring_coupling_every, self.ring_coupling_sweeps) < 0:
             raise ValueError("DrapeParams: iteration counts must be >= 0")
         if not 0 < self.reconstrain_relaxation < 2:
             raise ValueError("DrapeParams: reconstrain_relaxation must be in (0, 2), got "

@@ -5,7 +5,8 @@ Pipeline of :func:`drape_skirt`:
   2. lift (not in the paper): columns whose rest shape cuts into the posed body (a raised or
      spread leg) are first swung outward about their waistband particle until clear, so that
      draping starts from a shape outside the body;
-  3. kinematic draping, ``params.iterations`` iterations (:mod:`.drape`);
+  3. kinematic draping, ``params.iterations`` iterations (:mod:`.drape`); not in the paper, optionally
+     with a few reconstraining sweeps every ``params.ring_coupling_every`` iterations (:func:`couple_rings`);
   4. optional wind (:mod:`.wind`);
   5. reconstraining of the free particles (:mod:`.constraints`, Fig. 8), kept out of the body;
      not in the paper: when the free particles alone cannot meet the threshold (contacts
@@ -160,6 +161,8 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
     for _ in range(params.iterations):
         if not kinematic_step(state, body, params):
             break
+        if params.ring_coupling_every and state.iterations % params.ring_coupling_every == 0:
+            couple_rings(state, body, skirt.rest_vertical, skirt.rest_horizontal, params)
     t1 = time.perf_counter()
     draped_local = transform_points(invert_transform(T), state.P)
     stopped = 0
@@ -177,6 +180,24 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
                          draped_local, state.iterations, lifted, before, after, sweeps, min_sd, stopped)
     result.times = {"drape": t1 - t0, "wind": t2 - t1, "reconstrain": t3 - t2, "total": time.perf_counter() - t0}
     return result
+
+
+def couple_rings(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
+                 params: DrapeParams) -> int:
+    """``params.ring_coupling_sweeps`` reconstraining sweeps of the free particles during the draping (kept
+    out of the body), in place; the particles moved get their distances queried again. Returns how many moved."""
+    P, _ = reconstrain(state.P, (~state.fixed).astype(np.float64), rest_vertical, rest_horizontal,
+                       params.max_stretch, params.ring_coupling_sweeps, params.reconstrain_target,
+                       collider=body, margin=params.margin, distance=state.sd,
+                       relaxation=params.reconstrain_relaxation)
+    moved = np.any(P != state.P, axis=-1)
+    if moved.any():
+        state.P = P
+        state.sd[moved] = body.signed_distance(P[moved], upper_bound=params.query_bound)
+        state.exact[moved] = state.sd[moved] < params.query_bound
+        state.fixed = (state.fixed & ~moved) | state.pinned  # a contact pushed off the skin hangs again
+        state.layout = None  # the far ends moved: segments are re-read
+    return int(np.count_nonzero(moved))
 
 
 def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,

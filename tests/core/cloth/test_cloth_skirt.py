@@ -136,3 +136,35 @@ class TestWarmStart:
         legs = legs_in_pose("standing")
         with pytest.raises(ValueError, match="skirt: start must be"):
             drape_skirt(skirt, legs.pelvis, legs.body, start=np.zeros((3, 3, 3)))
+
+
+class TestRingCoupling:
+    """DrapeParams.ring_coupling_every: reconstraining sweeps between the kinematic iterations."""
+
+    def test_off_by_default(self) -> None:
+        assert DrapeParams().ring_coupling_every == 0
+
+    def test_raised_thigh_pulls_the_neighbouring_columns_in(self, skirt, legs_in_pose) -> None:
+        # kinematic draping leaves the columns beside the raised thigh hanging, the hem's ring 13.9x its rest
+        # length before the final reconstraining (2.44 after it); sweeps every 5 iterations: 5.98 / 1.86
+        legs = legs_in_pose("left_leg_raised_60")
+        paper = drape_skirt(skirt, legs.pelvis, legs.body)
+        coupled = drape_skirt(skirt, legs.pelvis, legs.body, DrapeParams(ring_coupling_every=5))
+        assert paper.stretch_before > 12.0 and coupled.stretch_before < 7.0
+        assert coupled.max_stretch < paper.max_stretch - 0.3
+        assert legs.exact_sd(coupled.positions[1:]).min() > 0.0  # nothing inside the legs
+        np.testing.assert_array_equal(coupled.positions[0], paper.positions[0])  # waistband on the pelvis
+
+    def test_standing_skirt_is_unchanged(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("standing")
+        paper = drape_skirt(skirt, legs.pelvis, legs.body)
+        coupled = drape_skirt(skirt, legs.pelvis, legs.body, DrapeParams(ring_coupling_every=5))
+        # the sweeps after iteration 5 find no stretched edge: the same draping
+        assert coupled.iterations == paper.iterations == 5
+        np.testing.assert_array_equal(coupled.positions, paper.positions)
+
+    def test_negative_counts_are_rejected(self) -> None:
+        with pytest.raises(ValueError, match="iteration counts"):
+            DrapeParams(ring_coupling_every=-1)
+        with pytest.raises(ValueError, match="iteration counts"):
+            DrapeParams(ring_coupling_sweeps=-2)
