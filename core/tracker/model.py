@@ -84,7 +84,7 @@ class BodyModel:
         """(N,) bool: body vertices bound mostly (blend weight >= 1/2) to the chain's root joint: the pelvis and
         what moves rigidly with it (core.rig.skin adds the weights of the bones of the pelvis's segment, such
         as the spine, to the pelvis)."""
-        skin = self.skin
+        skin = self.skin  # KinematicChain orders its joints depth-first from the root: the root is joint 0
         return np.where(skin.influence_joints == 0, skin.influence_weights, 0.0).sum(axis=1) >= 0.5
 
     def posed(self, x: np.ndarray) -> tuple[ChainPose, np.ndarray]:
