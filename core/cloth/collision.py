@@ -223,14 +223,16 @@ class CollisionBody:
         if upper_bound is None:
             dist, idx = self.tree.query(P, k=1)
             far = np.zeros(P.shape[0], dtype=bool)
+            any_far = False
         else:
             dist, idx = self.tree.query(P, k=1, distance_upper_bound=float(upper_bound))
             far = np.isinf(dist)
-            if far.any():
-                idx = np.where(far, 0, idx)
-        plane = np.einsum("ij,ij->i", P - self.samples[idx], self.normals[idx])
+            any_far = bool(far.any())
+            if any_far:
+                idx[far] = 0
+        plane = np.einsum("ij,ij->i", P - self.samples.take(idx, axis=0), self.normals.take(idx, axis=0))
         sd = np.sign(plane) * np.maximum(np.abs(plane), dist - 0.5 * self.spacing)
-        if far.any():
+        if any_far:
             sd[far] = float(upper_bound)
         return sd, idx, plane, far
 
@@ -276,9 +278,9 @@ class CollisionBody:
         """
         P = np.array(points, dtype=np.float64).reshape(-1, 3)
         sd, idx, plane, far = self._query(P, upper_bound)
-        move = sd < margin
-        if move.any():
-            P[move] += (margin - plane[move])[:, None] * self.normals[idx[move]]
+        move = np.flatnonzero(sd < margin)
+        if move.size:
+            P[move] += (margin - plane.take(move))[:, None] * self.normals.take(idx.take(move), axis=0)
             sd[move] = margin
         if far.any():
             sd[far] = float(upper_bound) - 0.5 * self.spacing

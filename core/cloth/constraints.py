@@ -26,6 +26,7 @@ import numpy as np
 
 from .collision import Collider
 from .grid import edge_lengths
+from .rows import scatter_rows
 
 _PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into the body
 
@@ -174,7 +175,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     if not 1.0 <= target <= max_stretch:
         raise ValueError(f"reconstrain: target {target} must lie in [1, max_stretch={max_stretch}]")
     order = _column_order(C)  # the sweeps run on the columns reordered, see _edge_groups
-    X = np.array(P, dtype=np.float64)[:, order]
+    X = np.ascontiguousarray(np.asarray(P, dtype=np.float64)[:, order])
     w = _check_weights(weights, (R, C), "weights")[:, order]
     w_stall = None if stall_weights is None else _check_weights(stall_weights, (R, C), "stall_weights")[:, order]
     rest_vertical, rest_horizontal = rest_vertical[:, order], rest_horizontal[:, order]
@@ -183,7 +184,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     if max_move is None:
         max_move = _PUSH_BOUND - margin
     groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
-    lower = np.full((R, C), -np.inf) if distance is None else np.array(distance, dtype=np.float64)[:, order]
+    lower = np.full((R, C), -np.inf) if distance is None else np.ascontiguousarray(
+        np.asarray(distance, dtype=np.float64)[:, order])
     back = np.argsort(order)
     push_with_distance = getattr(collider, "push_out_with_distance", None)
     sweeps = 0
@@ -215,19 +217,24 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             D = X - X0
             n = np.sqrt(np.einsum("...k,...k->...", D, D))
             reach = np.maximum(lower, 0.0) + max_move
-            far = n > reach
-            if far.any():
-                X[far] = X0[far] + D[far] * (reach[far] / n[far])[:, None]
-                n[far] = reach[far]
+            far = np.flatnonzero(n > reach)
+            if far.size:
+                Xf, nf, rf = X.reshape(-1, 3), n.reshape(-1), reach.reshape(-1)
+                r_far = rf.take(far)
+                scatter_rows(Xf, far, X0.reshape(-1, 3).take(far, axis=0)
+                             + D.reshape(-1, 3).take(far, axis=0) * (r_far / nf.take(far))[:, None])
+                nf[far] = r_far
             lower -= n
-            check = lower < margin
-            if check.any():
+            check = np.flatnonzero(lower < margin)
+            if check.size:
                 bound = margin + max_move + 1e-3
+                Xf, lf = X.reshape(-1, 3), lower.reshape(-1)
                 if push_with_distance is not None:  # new lower bounds: the distances found
-                    X[check], lower[check] = push_with_distance(X[check], margin, bound)
+                    pushed, lf[check] = push_with_distance(Xf.take(check, axis=0), margin, bound)
                 else:
-                    X[check] = collider.push_out(X[check], margin, passes=1, upper_bound=bound)
-                    lower[check] = margin  # pushed ones sit at the margin, the others are farther
+                    pushed = collider.push_out(Xf.take(check, axis=0), margin, passes=1, upper_bound=bound)
+                    lf[check] = margin  # pushed ones sit at the margin, the others are farther
+                scatter_rows(Xf, check, pushed)
         history.append(excess)
         worsts.append(worst)
         if w_stall is not None and (_stalled(worsts, stall) or _stalled(history, stall)

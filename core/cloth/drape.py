@@ -18,12 +18,14 @@ distances of each particle).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .collision import Collider
 from .params import DrapeParams
+from .rows import scatter_rows
 from .segments import Segments, find_segments
 
 _EPS = 1e-12
@@ -70,15 +72,8 @@ def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     x, y, z = axis[:, 0] * s, axis[:, 1] * s, axis[:, 2] * s
     Rm = ((1.0 - c)[:, None, None] * axis[:, :, None]) * axis[:, None, :]
-    Rm[:, 0, 0] += c
-    Rm[:, 1, 1] += c
-    Rm[:, 2, 2] += c
-    Rm[:, 0, 1] -= z
-    Rm[:, 1, 0] += z
-    Rm[:, 0, 2] += y
-    Rm[:, 2, 0] -= y
-    Rm[:, 1, 2] -= x
-    Rm[:, 2, 1] += x
+    # c I + [axis]_x sin, added in one operation (a + (-b) is exactly a - b)
+    Rm += np.stack([c, -z, y, z, c, -x, -y, x, c], axis=1).reshape(-1, 3, 3)
     return Rm
 
 
@@ -87,16 +82,14 @@ def _rotate_about(rel: np.ndarray, rotations: np.ndarray) -> np.ndarray:
     return np.einsum("nij,nj->ni", rotations, rel)
 
 
-def rotate_segments(P: np.ndarray, seg: Segments, axis: np.ndarray, angle: np.ndarray,
-                    mask: np.ndarray) -> np.ndarray:
-    """(n, 3) new positions of the particles ``P[mask]`` rotated about their segment's pivot.
-
-    Args:
-        axis: (S, 3) unit axes; angle: (S,) radians; mask: (R, C) particles to move.
-    """
-    s = seg.seg[mask]
-    pivot = seg.pivot[s]
-    return pivot + _rotate_about(P[mask] - pivot, _rotations(axis, angle)[s])
+def flat_views(state: DrapeState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(R C, 3) positions, (R C,) distances and (R C,) exact flags of ``state`` as views (the state's
+    arrays are made C-contiguous first, so that writes through the views reach the state)."""
+    for name in ("P", "sd", "exact"):
+        a = getattr(state, name)
+        if not a.flags.c_contiguous:
+            setattr(state, name, np.ascontiguousarray(a))
+    return state.P.reshape(-1, 3), state.sd.reshape(-1), state.exact.reshape(-1)
 
 
 def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angle: np.ndarray,
@@ -109,16 +102,20 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     S = angle.shape[0]
     touched = np.zeros(S, dtype=bool)
     touch = np.zeros(state.fixed.shape, dtype=bool)
-    rows, cols, s_all, key_all = seg.members()
-    sel = (seg.valid & (angle != 0))[s_all]
+    flat_all, s_all, key_all = seg.members()
+    sel = (seg.valid & (angle != 0)).take(s_all)
     if not sel.any():
         return touched, touch
-    r, c, s = rows[sel], cols[sel], s_all[sel]
-    old = state.P[r, c]
-    pivot = seg.pivot[s]
+    if sel.all():
+        f, s = flat_all, s_all
+    else:
+        f, s = flat_all[sel], s_all[sel]
+    Pf, sdf, exf = flat_views(state)
+    old = Pf.take(f, axis=0)
+    pivot = seg.pivot.take(s, axis=0)
     rel = old - pivot
-    cand = pivot + _rotate_about(rel, _rotations(axis, angle)[s])
-    sd_cur = state.sd[r, c]
+    cand = pivot + _rotate_about(rel, _rotations(axis, angle).take(s, axis=0))
+    sd_cur = sdf.take(f)
     # a particle moving by d from signed distance >= sd stays at >= sd - d: query only the
     # particles that might come within the threshold, keep a lower bound for the others
     move = cand - old
@@ -129,13 +126,13 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     exact_c = near & (sd_c < params.query_bound)
     contact = near & (sd_c < params.threshold)
     if contact.any():
-        stale = contact & ~state.exact[r, c]
+        stale = contact & ~exf.take(f)
         if stale.any():  # the secant needs the true distance where the particle is now
             sd_cur[stale] = collider.signed_distance(old[stale])
-        key = np.where(contact, key_all[sel], np.inf)
+        key = np.where(contact, key_all if sel.all() else key_all[sel], np.inf)
         best = np.full(S, np.inf)
         np.minimum.at(best, s, key)
-        first = contact & (key == best[s])
+        first = contact & (key == best.take(s))
         # largest fraction of the step keeping every contacting particle above threshold / 2
         # (signed distance interpolated linearly along the arc)
         num = sd_cur[contact] - 0.5 * params.threshold
@@ -144,20 +141,20 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
         alpha = np.ones(S)
         np.minimum.at(alpha, s[contact], a_p)
         touched[s[first]] = True
-        touch[r[first], c[first]] = True
-        a = alpha[s]
+        touch.reshape(-1)[f[first]] = True
+        a = alpha.take(s)
         part = a < 1.0
         if part.any():
             sp = s[part]
-            cand[part] = pivot[part] + _rotate_about(rel[part], _rotations(axis, angle * alpha)[sp])
+            cand[part] = pivot[part] + _rotate_about(rel[part], _rotations(axis, angle * alpha).take(sp, axis=0))
             move = cand[part] - old[part]
             cur = sd_cur[part]
             sd_c[part] = np.where(near[part], cur + a[part] * (sd_c[part] - cur),
                                   cur - np.sqrt(np.einsum("ij,ij->i", move, move)))
             exact_c &= ~part
-    state.P[r, c] = cand
-    state.sd[r, c] = sd_c
-    state.exact[r, c] = exact_c
+    scatter_rows(Pf, f, cand)
+    sdf[f] = sd_c
+    exf[f] = exact_c
     return touched, touch
 
 
@@ -170,14 +167,21 @@ def swing_axes(seg: Segments, step: float, up: np.ndarray) -> tuple[np.ndarray, 
     phi = np.arctan2(hn, -du)  # angle from the pivot's downward vertical, [0, pi]
     rest = (hn < _EPS) | ~seg.valid
     # up x (dh / |dh|): the horizontal direction turned by 90 degrees about up
-    axis = (dh @ _cross_matrix(up).T) / np.where(rest, 1.0, hn)[:, None]
+    axis = (dh @ _cross_matrix_t(up)) / np.where(rest, 1.0, hn)[:, None]
     angle = np.where(rest, 0.0, np.minimum(step, phi))
     return axis, angle
 
 
-def _cross_matrix(u: np.ndarray) -> np.ndarray:
-    """(3, 3) matrix K with ``K @ v == u x v``."""
-    return np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+def _cross_matrix_t(u: np.ndarray) -> np.ndarray:
+    """(3, 3) transpose of the matrix K with ``K @ v == u x v`` (cached: one per up vector)."""
+    return _cross_matrix_t_of(tuple(float(x) for x in u))
+
+
+@functools.lru_cache(maxsize=8)
+def _cross_matrix_t_of(u: tuple[float, float, float]) -> np.ndarray:
+    K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]]).T
+    K.setflags(write=False)
+    return K
 
 
 def current_segments(state: DrapeState) -> Segments:
@@ -195,7 +199,7 @@ def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -
     """One draping iteration in place; returns False when nothing moved (all fixed or at rest)."""
     seg = current_segments(state)
     axis, angle = swing_axes(seg, params.step, params.up)
-    if not np.any(angle > 0):
+    if not (angle > 0).any():
         return False
     _, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
     state.fixed |= touch

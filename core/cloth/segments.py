@@ -41,13 +41,12 @@ class Segments:
     loose: bool = False
     _members: tuple | None = field(default=None, repr=False, compare=False)
 
-    def members(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Particles in segments, in flat (ring-major) order: (n,) rings, (n,) columns, (n,)
+    def members(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Particles in segments, in flat (ring-major) order: (n,) flat indices ``i * C + j``, (n,)
         segment ids and (n,) chain keys (computed once per layout)."""
         if self._members is None:
-            R, C = self.seg.shape
             idx = np.flatnonzero(self.seg >= 0)
-            self._members = (idx // C, idx % C, self.seg.reshape(-1)[idx], self.key.reshape(-1)[idx])
+            self._members = (idx, self.seg.reshape(-1).take(idx), self.key.reshape(-1).take(idx))
         return self._members
 
     def refreshed(self, P: np.ndarray) -> "Segments":
@@ -55,8 +54,8 @@ class Segments:
         (valid while the fixed mask is unchanged and no column is loose)."""
         flat = P.reshape(-1, 3)
         v = self.valid[:, None]
-        return Segments(self.seg, np.where(v, flat[np.maximum(self.pivot_index, 0)], 0.0),
-                        self.pivot_index, np.where(v, flat[np.maximum(self.far_index, 0)], 0.0),
+        return Segments(self.seg, np.where(v, flat.take(np.maximum(self.pivot_index, 0), axis=0), 0.0),
+                        self.pivot_index, np.where(v, flat.take(np.maximum(self.far_index, 0), axis=0), 0.0),
                         self.far_index, self.key, self.valid, self.loose, self.members())
 
 
