@@ -73,6 +73,9 @@ class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
         layout.prop(settings, "armature")
         layout.prop(settings, "body")
         layout.prop(settings, "skirt")
+        sub = layout.row()
+        sub.enabled = settings.skirt is not None
+        sub.prop(settings, "ring_coupling")
         layout.prop(settings, "bone_map")
         layout.prop(settings, "use_armature_pose")
         row = layout.row(align=True)
@@ -87,6 +90,7 @@ class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
             op.skirt = settings.skirt.name if settings.skirt is not None else ""
             op.bone_map = settings.bone_map
             op.use_armature_pose = settings.use_armature_pose
+            op.ring_coupling = settings.ring_coupling
         arm = settings.armature
         if arm is not None and "drapecap_confidence" in arm:
             layout.label(text=f"Confidence at this frame: {arm['drapecap_confidence']:.2f}")

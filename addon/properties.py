@@ -36,6 +36,10 @@ class DRAPECAP_PG_scene(bpy.types.PropertyGroup):
                                        description="JSON {role: bone} for rigs whose bone names are not recognised")
     filter_cutoff_hz: bpy.props.FloatProperty(name="Cut-off (Hz)", default=6.0, min=0.01, soft_max=20.0,
                                               description="Low-pass cut-off of the zero-phase curve filter")
+    ring_coupling: bpy.props.IntProperty(
+        name="Ring Coupling", default=0, min=0, max=50,
+        description="Pull the skirt's rings together every this many draping iterations (0: off, the paper's "
+                    "draping). Drapes a raised thigh like cloth does, at 2-3 times the draping time")
     use_armature_pose: bpy.props.BoolProperty(name="Start From Armature Pose", default=False,
                                               description="Use the armature's pose at the first frame as the start")
     calibration_path: bpy.props.StringProperty(name="Calibration", subtype="FILE_PATH")

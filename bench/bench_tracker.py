@@ -43,12 +43,12 @@ def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool
 
 
 def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, keep_angles: bool = False,
-               overrides: dict | None = None, poses_dir: Path | None = None) -> dict:
+               overrides: dict | None = None, poses_dir: Path | None = None, drape_params=None) -> dict:
     """Track one take with the core tracker (stage timings kept) and score it against its truth.
 
     With ``keep_angles`` the row also holds "angles": the tracked clinical angles, name -> (F,) degrees.
     ``overrides``: TrackerSettings fields; ``poses_dir``: the tracked (F, P) poses and their frames are written
-    there as ``<take>_<cloth|nocloth>.npz``.
+    there as ``<take>_<cloth|nocloth>.npz``; ``drape_params``: the skirt's DrapeParams (None: the defaults).
     """
     import bpy
 
@@ -61,7 +61,7 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, 
     spec = resolve_inputs(argparse.Namespace(take=str(take)))
     a, b = prepare_scene(spec, frames)
     session = build_session(bpy.context.scene, spec["armature"], spec["body"], a, b,
-                            skirt_name=spec.get("skirt", "") if cloth else "")
+                            skirt_name=spec.get("skirt", "") if cloth else "", drape_params=drape_params)
     skirt_truth = _skirt_truth(take, spec, session) if session.model.skirt is not None else None
     results = []
     t0 = time.perf_counter()
@@ -173,9 +173,14 @@ def main(argv=None) -> int:
     p.add_argument("--cache", default=str(Path.home() / ".cache" / "drapecap-bench"))
     p.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
                    help="tracker settings to override (numbers or None), e.g. skirt_weight=0.5")
+    p.add_argument("--drape", nargs="*", default=[], metavar="NAME=VALUE",
+                   help="draping parameters (core.cloth.DrapeParams) to override, e.g. ring_coupling_every=5")
     p.add_argument("--poses", default="", help="folder to write the tracked poses to (one .npz per take)")
     args = p.parse_args(argv)
     overrides = dict(parse_setting(kv) for kv in args.set)
+    from drapecap.core.cloth import DrapeParams
+
+    drape_params = DrapeParams(**dict(parse_setting(kv, DrapeParams()) for kv in args.drape)) if args.drape else None
     size = tuple(int(v) for v in args.size.split("x"))
     takes = [Path(t) for t in args.takes]
     if args.generate:
@@ -188,7 +193,7 @@ def main(argv=None) -> int:
         for cloth in ((True, False) if args.cloth == "both" else (args.cloth == "on",)):
             name = take.name + ("" if args.cloth != "both" else ("_cloth" if cloth else "_nocloth"))
             rows[name] = bench_take(take, args.track, not args.no_segmentation, cloth, overrides=overrides,
-                                    poses_dir=Path(args.poses) if args.poses else None)
+                                    poses_dir=Path(args.poses) if args.poses else None, drape_params=drape_params)
     from drapecap.cli.evaluate import print_table
 
     print()

@@ -49,6 +49,7 @@ class BatchSettings:
     no_segmentation: bool = False
     start_from_armature: bool = False
     icp_iterations: int = 0
+    ring_coupling: int = 0
     bone_map: str = ""
     filter_hz: float = 0.0
     skip: tuple[str, ...] = ()
@@ -63,6 +64,8 @@ class BatchSettings:
                                 ("--start-from-armature", self.start_from_armature)) if on]
         if self.icp_iterations:
             out += ["--icp-iterations", str(self.icp_iterations)]
+        if self.ring_coupling:
+            out += ["--ring-coupling", str(self.ring_coupling)]
         if self.bone_map:
             out += ["--bone-map", self.bone_map]
         if self.filter_hz:
@@ -111,6 +114,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start-from-armature", action="store_true",
                         help="start from the subject's armature pose instead of searching the first frame")
     parser.add_argument("--icp-iterations", type=int, default=0, help="ICP rounds per frame (0: the tracker's)")
+    parser.add_argument("--ring-coupling", type=int, default=0, metavar="N",
+                        help="pull the skirt's rings together every N draping iterations (0: off, the paper's draping)")
     parser.add_argument("--bone-map", default="", help="JSON {role: bone} for unrecognised bone names")
     parser.add_argument("--filter-hz", type=float, default=0.0,
                         help="zero-phase low-pass of the baked curves at this cut-off (0: off)")
@@ -130,8 +135,11 @@ def settings_from_args(args: argparse.Namespace) -> BatchSettings:
                          f"(steps: {', '.join(STEP_NAMES)})")
     if "track" in skip:
         raise BatchError("--skip track: every other step needs the tracked take")
+    if args.ring_coupling < 0:
+        raise BatchError(f"--ring-coupling {args.ring_coupling}: expected 0 (off) or a positive iteration count")
     return BatchSettings(frames=args.frames, no_cloth=args.no_cloth, no_segmentation=args.no_segmentation,
                          start_from_armature=args.start_from_armature, icp_iterations=args.icp_iterations,
+                         ring_coupling=args.ring_coupling,
                          bone_map=bone_map, filter_hz=float(args.filter_hz), skip=skip)
 
 

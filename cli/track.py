@@ -15,6 +15,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="the .blend to write")
     parser.add_argument("--frames", default="", help="A:B inclusive (default: the take's range)")
     parser.add_argument("--no-cloth", action="store_true", help="track without the cloth model")
+    parser.add_argument("--ring-coupling", type=int, default=0, metavar="N",
+                        help="pull the skirt's rings together every N draping iterations (0: off, the paper's draping; "
+                             "better on raised thighs, 2-3x the draping time)")
     parser.add_argument("--calibration", help="calibration file (instead of a take folder)")
     parser.add_argument("--footage", help="folder with one video or numbered image folder per camera")
     parser.add_argument("--subject", help="the subject .blend (armature + skinned body)")
@@ -90,6 +93,9 @@ def prepare_scene(spec: dict, frames: str = "") -> tuple[int, int]:
 def run(args: argparse.Namespace) -> int:
     import bpy
 
+    if args.ring_coupling < 0:
+        log(f"drapecap track: --ring-coupling {args.ring_coupling}: expected 0 (off) or a positive iteration count")
+        return 2
     spec = resolve_inputs(args)
     a, b = prepare_scene(spec, args.frames)
     scene = bpy.context.scene
@@ -99,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out).resolve()
     run_operator(bpy.ops.drapecap.track, armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=b,
                  bone_map=args.bone_map, use_segmentation=not args.no_segmentation, skirt=skirt,
-                 cache_path=str(skirt_cache_path(out, skirt)) if skirt else "")
+                 cache_path=str(skirt_cache_path(out, skirt)) if skirt else "", ring_coupling=args.ring_coupling)
     elapsed = time.perf_counter() - start
     path = save_blend(args.out)
     log(f"drapecap track: wrote {path} ({b - a + 1} frames in {elapsed:.1f} s, {elapsed / (b - a + 1):.2f} s/frame)")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import bpy
 
+from ..core.cloth import DrapeParams
 from ..core.rig.pose_bones import bone_locals
 from ..core.tracker.settings import TrackerSettings
 from ..core.tracker.track import TrackingError, track
@@ -44,13 +45,19 @@ class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
         name="Level-Set Segmentation", default=True,
         description="Segment each view with the model's shape prior (off: background-plate difference only)")
     icp_iterations: bpy.props.IntProperty(name="ICP Rounds", default=10, min=1, max=50)
+    ring_coupling: bpy.props.IntProperty(
+        name="Ring Coupling", default=0, min=0, max=50,
+        description="Pull the skirt's rings together every this many draping iterations (0: off, the paper's "
+                    "draping). Drapes a raised thigh like cloth does (hip flexion error on a knee-up take 1.5 deg "
+                    "instead of 4) at 2-3 times the draping time")
 
     def start(self, context):
         scene = context.scene
         start = self.frame_start or scene.frame_start
         end = self.frame_end or scene.frame_end
         self._arm = bpy.data.objects.get(self.armature)
-        self._session = build_session(scene, self.armature, self.body, start, end, self.bone_map, self.skirt)
+        self._session = build_session(scene, self.armature, self.body, start, end, self.bone_map, self.skirt,
+                                      drape_params=DrapeParams(ring_coupling_every=self.ring_coupling))
         s = self._session
         self._cache = None
         if s.model.skirt is not None:

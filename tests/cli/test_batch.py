@@ -54,7 +54,7 @@ class TestFindTakes:
 class TestSettingsFromArgs:
     def test_round_trip_through_worker_options(self, tmp_path):
         s = BatchSettings(frames="3:9", no_cloth=True, no_segmentation=True, start_from_armature=True,
-                          icp_iterations=4, bone_map=str(tmp_path / "map.json"), filter_hz=6.5,
+                          icp_iterations=4, ring_coupling=5, bone_map=str(tmp_path / "map.json"), filter_hz=6.5,
                           skip=("fbx", "overlays"))
         assert settings_from_args(parse(["takes", "--out", "o", *s.argv()])) == s
 
@@ -69,6 +69,8 @@ class TestSettingsFromArgs:
             settings_from_args(parse(["t", "--out", "o", "--skip", "bvh,fbxx"]))
         with pytest.raises(BatchError, match="--skip track"):
             settings_from_args(parse(["t", "--out", "o", "--skip", "track"]))
+        with pytest.raises(BatchError, match="--ring-coupling -1: expected 0"):
+            settings_from_args(parse(["t", "--out", "o", "--ring-coupling", "-1"]))
 
 
 class TestNeedsRun:

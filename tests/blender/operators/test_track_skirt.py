@@ -89,3 +89,25 @@ class TestTrackWithSkirt:
         assert scene_snapshot() == before
         assert bpy.data.objects[spec["armature"]].animation_data is None
         assert not bpy.data.objects[spec["skirt"]].modifiers.get(MODIFIER_NAME)
+
+
+class TestRingCouplingOption:
+    def test_session_drapes_with_the_given_parameters(self, skirt_take):
+        from drapecap.core.cloth import DrapeParams
+        from drapecap.operators.track_session import build_session
+
+        spec, a, b = prepared(skirt_take)
+        default = build_session(bpy.context.scene, spec["armature"], spec["body"], a, a, skirt_name=spec["skirt"])
+        coupled = build_session(bpy.context.scene, spec["armature"], spec["body"], a, a, skirt_name=spec["skirt"],
+                                drape_params=DrapeParams(ring_coupling_every=5))
+        try:
+            assert default.model.skirt.params.ring_coupling_every == 0  # the paper's draping
+            assert coupled.model.skirt.params.ring_coupling_every == 5
+        finally:
+            default.close()
+            coupled.close()
+
+    def test_operator_and_panel_setting(self, registered):
+        props = bpy.ops.drapecap.track.get_rna_type().properties
+        assert props["ring_coupling"].default == 0 and props["ring_coupling"].hard_min == 0
+        assert bpy.context.scene.drapecap.ring_coupling == 0
