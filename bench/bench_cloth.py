@@ -2,7 +2,9 @@
 
 A 20 x 48 skirt (960 particles) on a two-cylinder legs body (2004 vertices, 4000 triangles) in
 three poses, without and with a frontal wind; every time is the mean over ``--runs`` runs (default
-20) on this machine, with the process CPU time beside it.  Also reports how many reconstraining
+20) on this machine, with the process CPU time beside it.  Each case is draped cold (from the skirt's
+rest shape, as on a take's first frame) and warm (from the draping of the pose 2 degrees of hip motion
+earlier, as the tracker re-drapes frame to frame).  Also reports how many reconstraining
 sweeps each case needs to meet the stretch threshold, and measures the collision body's accuracy
 against the exact signed distance of the solid cylinders.
 
@@ -30,6 +32,12 @@ POSES = {
     "legs apart 20 deg": {"hip_abduction_deg": (20.0, 20.0)},
     "left leg raised 60 deg": {"hip_flexion_deg": (60.0, 0.0)},
 }
+# the pose a frame earlier, for the warm-started re-draping the tracker does (2 deg of hip motion)
+PREVIOUS = {
+    "standing": {"hip_flexion_deg": (2.0, -2.0)},
+    "legs apart 20 deg": {"hip_abduction_deg": (18.0, 18.0)},
+    "left leg raised 60 deg": {"hip_flexion_deg": (58.0, 0.0)},
+}
 PELVIS = np.eye(4)
 PELVIS[2, 3] = 0.9
 
@@ -50,29 +58,33 @@ def bench_draping(runs: int) -> None:
     print(f"skirt {skirt.shape[0]} x {skirt.shape[1]} = {skirt.local.shape[0] * skirt.local.shape[1]} particles; "
           f"body {V0.shape[0]} vertices, {F.shape[0]} triangles, {sampler.Ws.shape[0]} surface samples")
     print(f"once per body mesh: SurfaceSampler {sampler_ms:.2f} ms\n")
-    head = (f"{'pose':24s} {'wind':>9s} {'build':>6s} {'drape':>6s} {'wind':>6s} {'recon':>6s} {'b+d+r':>6s}"
+    head = (f"{'pose':24s} {'wind':>14s} {'build':>6s} {'drape':>6s} {'wind':>6s} {'recon':>6s} {'b+d+r':>6s}"
             f" {'cpu':>6s} {'cpu min':>7s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s}"
             f" {'to meet':>7s} {'min sd':>7s}")
     print(head + "\n" + "-" * len(head))
     for name, pose in POSES.items():
         V, F, _, axes = legs_body(**pose)
         build_ms, body = _mean_ms(lambda: CollisionBody.from_sampler(sampler, V), runs)
-        for wind in (None, Wind(np.array([0.0, 1.0, 0.0]), 15.0)):
+        Vp, _, _, _ = legs_body(**PREVIOUS[name])
+        previous = CollisionBody.from_sampler(sampler, Vp)
+        for wind, start in ((None, None), (Wind(np.array([0.0, 1.0, 0.0]), 15.0), None), (None, "warm")):
+            if start is not None:  # the skirt draped on the previous pose is where this draping starts
+                start = drape_skirt(skirt, PELVIS, previous, params).draped_local
             times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
-            r = drape_skirt(skirt, PELVIS, body, params, wind)
+            r = drape_skirt(skirt, PELVIS, body, params, wind, start)
             cpu = []
             for _ in range(runs):
                 c = time.process_time()
-                r = drape_skirt(skirt, PELVIS, body, params, wind)
+                r = drape_skirt(skirt, PELVIS, body, params, wind, start)
                 cpu.append((time.process_time() - c) * 1e3)
                 for k in times:
                     times[k] += r.times[k] * 1e3 / runs
             exact = np.minimum(*(capped_cylinder_sd(r.positions[1:].reshape(-1, 3), a[0], a[1], 0.08) for a in axes))
             # sweeps reconstraining needs to meet the threshold here (at most 300)
-            long = drape_skirt(skirt, PELVIS, body, replace(params, reconstrain_iterations=300), wind)
+            long = drape_skirt(skirt, PELVIS, body, replace(params, reconstrain_iterations=300), wind, start)
             meet = f"{long.reconstrain_sweeps}" if long.max_stretch <= params.max_stretch + 1e-9 else "never"
-            label = "none" if wind is None else "front 15"
-            print(f"{name:24s} {label:>9s} {build_ms:6.2f} {times['drape']:6.2f} {times['wind']:6.2f} "
+            label = ("none" if wind is None else "front 15") + (" warm" if start is not None else "")
+            print(f"{name:24s} {label:>14s} {build_ms:6.2f} {times['drape']:6.2f} {times['wind']:6.2f} "
                   f"{times['reconstrain']:6.2f} {build_ms + times['total'] - times['wind']:6.2f} "
                   f"{np.mean(cpu):6.2f} {np.min(cpu):7.2f} {r.iterations:5d} {r.lifted_columns:6d} "
                   f"{r.stretch_before:6.2f} -> {r.max_stretch:4.2f} {r.reconstrain_sweeps:6d} {meet:>7s} "
