@@ -106,10 +106,8 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     sel = (seg.valid & (angle != 0)).take(s_all)
     if not sel.any():
         return touched, touch
-    if sel.all():
-        f, s = flat_all, s_all
-    else:
-        f, s = flat_all[sel], s_all[sel]
+    everyone = bool(sel.all())
+    f, s = (flat_all, s_all) if everyone else (flat_all[sel], s_all[sel])
     Pf, sdf, exf = flat_views(state)
     old = Pf.take(f, axis=0)
     pivot = seg.pivot.take(s, axis=0)
@@ -129,7 +127,7 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
         stale = contact & ~exf.take(f)
         if stale.any():  # the secant needs the true distance where the particle is now
             sd_cur[stale] = collider.signed_distance(old[stale])
-        key = np.where(contact, key_all if sel.all() else key_all[sel], np.inf)
+        key = np.where(contact, key_all if everyone else key_all[sel], np.inf)
         best = np.full(S, np.inf)
         np.minimum.at(best, s, key)
         first = contact & (key == best.take(s))
