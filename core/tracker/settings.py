@@ -49,7 +49,9 @@ class TrackerSettings:
         initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
             start poses at the two best headings.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
-            kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims).
+            kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims). 0.5: over the
+            four 240-frame skirt takes knee 1.50 deg on average against 1.66 with 1.0, the degraded walk 1.23
+            against 1.79, the knee bend's hip flexion 3.99 against 3.61 (docs/BENCHMARKS.md, session 8).
         pelvis_rim_weight: with a skirt, weight of correspondences on body vertices bound to the pelvis
             (core.tracker.model.BodyModel.root_bound: the lower torso above the waistband), the only visible
             part of the pelvis whose tilt the skirt hides.
@@ -117,7 +119,7 @@ class TrackerSettings:
     hull_voxel_m: float = 0.03
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
-    skirt_weight: float = 1.0
+    skirt_weight: float = 0.5
     pelvis_rim_weight: float = 3.0
     skirt_waist_weight: float | None = 0.2
     wind_search_rounds: int = 2
