@@ -67,9 +67,9 @@ def bench_draping(runs: int) -> None:
         build_ms, body = _mean_ms(lambda: CollisionBody.from_sampler(sampler, V), runs)
         Vp, _, _, _ = legs_body(**PREVIOUS[name])
         previous = CollisionBody.from_sampler(sampler, Vp)
-        for wind, start in ((None, None), (Wind(np.array([0.0, 1.0, 0.0]), 15.0), None), (None, "warm")):
-            if start is not None:  # the skirt draped on the previous pose is where this draping starts
-                start = drape_skirt(skirt, PELVIS, previous, params).draped_local
+        for wind, warm in ((None, False), (Wind(np.array([0.0, 1.0, 0.0]), 15.0), False), (None, True)):
+            # warm: the skirt draped on the previous pose is where this draping starts
+            start = drape_skirt(skirt, PELVIS, previous, params).draped_local if warm else None
             times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
             r = drape_skirt(skirt, PELVIS, body, params, wind, start)
             cpu = []
@@ -83,7 +83,7 @@ def bench_draping(runs: int) -> None:
             # sweeps reconstraining needs to meet the threshold here (at most 300)
             long = drape_skirt(skirt, PELVIS, body, replace(params, reconstrain_iterations=300), wind, start)
             meet = f"{long.reconstrain_sweeps}" if long.max_stretch <= params.max_stretch + 1e-9 else "never"
-            label = ("none" if wind is None else "front 15") + (" warm" if start is not None else "")
+            label = ("none" if wind is None else "front 15") + (" warm" if warm else "")
             print(f"{name:24s} {label:>14s} {build_ms:6.2f} {times['drape']:6.2f} {times['wind']:6.2f} "
                   f"{times['reconstrain']:6.2f} {build_ms + times['total'] - times['wind']:6.2f} "
                   f"{np.mean(cpu):6.2f} {np.min(cpu):7.2f} {r.iterations:5d} {r.lifted_columns:6d} "

@@ -28,6 +28,7 @@ from typing import Any, Callable, Sequence, TextIO
 
 from ..core.take import TAKE_FILE, TakeError, read_manifest, write_text_atomic
 from .batch_steps import STEP_NAMES, STEPS_FILE
+from .track import add_ring_coupling_argument, ring_coupling_problem
 
 DONE_FILE = "done.json"
 LOG_FILE = "log.txt"
@@ -114,8 +115,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start-from-armature", action="store_true",
                         help="start from the subject's armature pose instead of searching the first frame")
     parser.add_argument("--icp-iterations", type=int, default=0, help="ICP rounds per frame (0: the tracker's)")
-    parser.add_argument("--ring-coupling", type=int, default=0, metavar="N",
-                        help="pull the skirt's rings together every N draping iterations (0: off, the paper's draping)")
+    add_ring_coupling_argument(parser)
     parser.add_argument("--bone-map", default="", help="JSON {role: bone} for unrecognised bone names")
     parser.add_argument("--filter-hz", type=float, default=0.0,
                         help="zero-phase low-pass of the baked curves at this cut-off (0: off)")
@@ -135,8 +135,9 @@ def settings_from_args(args: argparse.Namespace) -> BatchSettings:
                          f"(steps: {', '.join(STEP_NAMES)})")
     if "track" in skip:
         raise BatchError("--skip track: every other step needs the tracked take")
-    if args.ring_coupling < 0:
-        raise BatchError(f"--ring-coupling {args.ring_coupling}: expected 0 (off) or a positive iteration count")
+    problem = ring_coupling_problem(args.ring_coupling)
+    if problem:
+        raise BatchError(problem)
     return BatchSettings(frames=args.frames, no_cloth=args.no_cloth, no_segmentation=args.no_segmentation,
                          start_from_armature=args.start_from_armature, icp_iterations=args.icp_iterations,
                          ring_coupling=args.ring_coupling,

@@ -113,7 +113,7 @@ def _track(job: TakeJob) -> str | None:
         options["icp_iterations"] = s["icp_iterations"]
     if job.skirt:
         options.update(skirt=job.skirt, cache_path=str(skirt_cache_path(job.out / "tracked.blend", job.skirt)),
-                       ring_coupling=s.get("ring_coupling", 0))
+                       ring_coupling=s["ring_coupling"])
     start = time.perf_counter()
     unused = call_operator("drapecap.track", **options)
     job.seconds_per_frame = (time.perf_counter() - start) / (b - a + 1)

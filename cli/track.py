@@ -15,9 +15,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="the .blend to write")
     parser.add_argument("--frames", default="", help="A:B inclusive (default: the take's range)")
     parser.add_argument("--no-cloth", action="store_true", help="track without the cloth model")
-    parser.add_argument("--ring-coupling", type=int, default=0, metavar="N",
-                        help="pull the skirt's rings together every N draping iterations (0: off, the paper's draping; "
-                             "better on raised thighs, 2-3x the draping time)")
+    add_ring_coupling_argument(parser)
     parser.add_argument("--calibration", help="calibration file (instead of a take folder)")
     parser.add_argument("--footage", help="folder with one video or numbered image folder per camera")
     parser.add_argument("--subject", help="the subject .blend (armature + skinned body)")
@@ -27,6 +25,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--background", default="", help="folder with one <camera>.png plate per camera")
     parser.add_argument("--bone-map", default="", help="JSON {role: bone} for unrecognised bone names")
     parser.add_argument("--no-segmentation", action="store_true", help="use background-plate differences only")
+
+
+def add_ring_coupling_argument(parser: argparse.ArgumentParser) -> None:
+    """``--ring-coupling N`` (``track`` and ``batch``): the draping option ``DrapeParams.ring_coupling_every``."""
+    parser.add_argument("--ring-coupling", type=int, default=0, metavar="N",
+                        help="pull the skirt's rings together every N draping iterations (0: off, the paper's draping; "
+                             "better on raised thighs, 2-3x the draping time)")
+
+
+def ring_coupling_problem(n: int) -> str | None:
+    """Why ``--ring-coupling n`` is refused, or None when it is fine."""
+    return None if n >= 0 else f"--ring-coupling {n}: expected 0 (off) or a positive iteration count"
 
 
 def _inputs(args: argparse.Namespace) -> dict:
@@ -93,8 +103,9 @@ def prepare_scene(spec: dict, frames: str = "") -> tuple[int, int]:
 def run(args: argparse.Namespace) -> int:
     import bpy
 
-    if args.ring_coupling < 0:
-        log(f"drapecap track: --ring-coupling {args.ring_coupling}: expected 0 (off) or a positive iteration count")
+    problem = ring_coupling_problem(args.ring_coupling)
+    if problem:
+        log(f"drapecap track: {problem}")
         return 2
     spec = resolve_inputs(args)
     a, b = prepare_scene(spec, args.frames)

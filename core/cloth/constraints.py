@@ -187,6 +187,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     lower = np.full((R, C), -np.inf) if distance is None else np.ascontiguousarray(
         np.asarray(distance, dtype=np.float64)[:, order])
     back = np.argsort(order)
+    Xf, lower_f = X.reshape(-1, 3), lower.reshape(-1)  # views (both are C-contiguous and only changed in place)
     push_with_distance = getattr(collider, "push_out_with_distance", None)
     sweeps = 0
     history: list[float] = []  # summed excess stretch per sweep
@@ -219,7 +220,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             reach = np.maximum(lower, 0.0) + max_move
             far = np.flatnonzero(n > reach)
             if far.size:
-                Xf, nf, rf = X.reshape(-1, 3), n.reshape(-1), reach.reshape(-1)
+                nf, rf = n.reshape(-1), reach.reshape(-1)
                 r_far = rf.take(far)
                 scatter_rows(Xf, far, X0.reshape(-1, 3).take(far, axis=0)
                              + D.reshape(-1, 3).take(far, axis=0) * (r_far / nf.take(far))[:, None])
@@ -228,12 +229,11 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             check = np.flatnonzero(lower < margin)
             if check.size:
                 bound = margin + max_move + 1e-3
-                Xf, lf = X.reshape(-1, 3), lower.reshape(-1)
                 if push_with_distance is not None:  # new lower bounds: the distances found
-                    pushed, lf[check] = push_with_distance(Xf.take(check, axis=0), margin, bound)
+                    pushed, lower_f[check] = push_with_distance(Xf.take(check, axis=0), margin, bound)
                 else:
                     pushed = collider.push_out(Xf.take(check, axis=0), margin, passes=1, upper_bound=bound)
-                    lf[check] = margin  # pushed ones sit at the margin, the others are farther
+                    lower_f[check] = margin  # pushed ones sit at the margin, the others are farther
                 scatter_rows(Xf, check, pushed)
         history.append(excess)
         worsts.append(worst)
