@@ -27,10 +27,11 @@ single_threaded_blas()  # before numpy loads
 
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).parent))  # bench_tracker, beside this file
+
 
 def record(take: Path, window: tuple[int, int], out: Path, frames: str = "") -> int:
     """Track ``take`` (``frames`` "A:B", default all) and pickle the drapings of the frames in ``window``."""
-    sys.path.insert(0, str(Path(__file__).parent))
     import bench_tracker
 
     import drapecap.core.tracker.track as tracking
@@ -80,12 +81,9 @@ def record(take: Path, window: tuple[int, int], out: Path, frames: str = "") -> 
 
 def replay(path: Path, every: int, repeat: int, drape_settings: list[str], surface: int) -> int:
     """Re-drape every ``every``-th recorded call ``repeat`` times and print the timing and distance table."""
-    sys.path.insert(0, str(Path(__file__).parent))
-    from bench_tracker import parse_setting
+    from bench_tracker import parse_setting, skirt_distances
 
     from drapecap.core.cloth import CollisionBody, Wind, drape_skirt
-    from drapecap.core.cloth.transfer import interpolate_grid
-    from drapecap.core.mesh import exact_distance
 
     with open(path, "rb") as fh:
         rec = pickle.load(fh)
@@ -109,11 +107,11 @@ def replay(path: Path, every: int, repeat: int, drape_settings: list[str], surfa
         stretch.append(r.max_stretch)
         if c["frame"] in rows:
             coords, _, vertices, tris = truth
-            draped = interpolate_grid(r.positions, coords.ring, coords.column)
-            true = vertices[rows[c["frame"]]].astype(float)
-            vertex.append(np.linalg.norm(draped - true, axis=1).mean())
-            if surface and k % surface == 0:
-                surf.append(0.5 * (exact_distance(draped, true, tris).mean() + exact_distance(true, draped, tris).mean()))
+            v, s = skirt_distances(r.positions, coords, vertices[rows[c["frame"]]], tris,
+                                   surface=bool(surface) and k % surface == 0)
+            vertex.append(v)
+            if s is not None:
+                surf.append(s)
     ms = np.array(ms)
     print(f"{Path(rec['take']).name}: {len(ms)} of {len(rec['calls'])} recorded drapings, settings "
           f"{' '.join(drape_settings) or 'as recorded'}")

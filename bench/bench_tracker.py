@@ -118,22 +118,34 @@ def _skirt_truth(take: Path, spec: dict, session):
     return coords, truth["frames"], truth["vertices"], tris
 
 
+def skirt_distances(positions: np.ndarray, coords, true: np.ndarray, tris: np.ndarray,
+                    surface: bool = True) -> tuple[float, float | None]:
+    """Mean distance (metres) of a draped (R, C, 3) grid, carried to the skirt mesh's vertices (``coords``), from
+    the physically simulated (V, 3) vertices ``true``: per vertex (same vertex) and, with ``surface``, surface to
+    surface over the (M, 3) triangles ``tris`` (symmetric nearest point; None without)."""
+    from drapecap.core.cloth.transfer import interpolate_grid
+    from drapecap.core.mesh import exact_distance
+
+    draped = interpolate_grid(positions, coords.ring, coords.column)
+    true = np.asarray(true, dtype=float)
+    per_vertex = float(np.linalg.norm(draped - true, axis=1).mean())
+    if not surface:
+        return per_vertex, None
+    return per_vertex, 0.5 * float(exact_distance(draped, true, tris).mean() + exact_distance(true, draped, tris).mean())
+
+
 def skirt_errors(results, coords, frames, vertices, tris) -> dict:
     """Mean distance (mm) of the draped skirt, carried to the skirt mesh's vertices, from the physically
     simulated one: per vertex (same vertex) and surface to surface (symmetric nearest point); one draping's ms
     (each frame's final draping: mean and slowest)."""
-    from drapecap.core.mesh import exact_distance
-    from drapecap.core.cloth.transfer import interpolate_grid
-
     per_vertex, surface, drape_ms = [], [], []
     row = {int(f): i for i, f in enumerate(frames)}
     for r in results:
         if r.skirt is None or r.frame not in row:
             continue
-        draped = interpolate_grid(r.skirt.result.positions, coords.ring, coords.column)
-        true = vertices[row[r.frame]].astype(float)
-        per_vertex.append(np.linalg.norm(draped - true, axis=1).mean())
-        surface.append(0.5 * (exact_distance(draped, true, tris).mean() + exact_distance(true, draped, tris).mean()))
+        v, s = skirt_distances(r.skirt.result.positions, coords, vertices[row[r.frame]], tris)
+        per_vertex.append(v)
+        surface.append(s)
         drape_ms.append(1000 * r.skirt.result.times.get("total", np.nan))
     return {"skirt_vertex_mm": 1000 * float(np.mean(per_vertex)), "skirt_surface_mm": 1000 * float(np.mean(surface)),
             "drape_ms": float(np.mean(drape_ms)), "drape_ms_max": float(np.max(drape_ms))}
