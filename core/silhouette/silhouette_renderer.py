@@ -73,22 +73,29 @@ class SilhouetteRenderer:
         rim = select_rim(v, uv, candidates, self.topology, contours, self.rim_tolerance)
         return ModelSilhouette(mask, contours, rim, uv, depth)
 
-    def render_mask(self, vertices: np.ndarray, camera: Camera) -> np.ndarray:
-        """(H, W) bool projected mesh only (no contours or rim): what :meth:`render` gives as ``mask``."""
-        return self._fill(vertices, camera)[-1]
+    def render_mask(self, vertices: np.ndarray, camera: Camera, faces: slice | None = None) -> np.ndarray:
+        """(H, W) bool projected mesh only (no contours or rim): what :meth:`render` gives as ``mask``.
 
-    def _fill(self, vertices: np.ndarray, camera: Camera):
+        ``faces``: fill only this range of the topology's faces (one part of the mesh; the mask is the union
+        of its triangles, so the parts' masks OR-ed together are the whole mesh's)."""
+        return self._fill(vertices, camera, faces)[-1]
+
+    def _fill(self, vertices: np.ndarray, camera: Camera, part: slice | None = None):
         v = validate_vertices(vertices, self.name)
         topo = self.topology
         if v.shape[0] != topo.n_vertices:
             raise ValueError(f"{self.name}: {v.shape[0]} vertices, the topology has {topo.n_vertices}")
+        faces, double = topo.faces, self.double_sided
+        if part is not None:
+            faces = faces[part]
+            double = None if double is None else double[part]
         uv, depth = project_vertices(v, camera)
-        kept = faces_in_front(topo.faces, depth, self.near)
-        front = front_facing(v, topo.faces, camera.center)
+        kept = faces_in_front(faces, depth, self.near)
+        front = front_facing(v, faces, camera.center)
         drawn = kept
         if self.cull_backfaces:
-            drawn = kept & (front if self.double_sided is None else front | self.double_sided)
-        return v, uv, depth, kept, front, fill_triangles(uv, topo.faces[drawn], camera.size)
+            drawn = kept & (front if double is None else front | double)
+        return v, uv, depth, kept, front, fill_triangles(uv, faces[drawn], camera.size)
 
 
 def render_silhouette(vertices: np.ndarray, faces: np.ndarray, camera: Camera, **kwargs) -> ModelSilhouette:

@@ -74,6 +74,8 @@ class BodyModel:
         self.renderer = SilhouetteRenderer(faces, n, rim_tolerance=0.75, cull_backfaces=True, name=self.skin.name,
                                            double_sided=double)
         self._last: tuple[bytes, ClothState | None, PosedModel] | None = None
+        self._last_body: tuple[bytes, ChainPose, np.ndarray] | None = None
+        self._body_masks: tuple[bytes, dict[str, np.ndarray]] = (b"", {})  # pose -> camera name -> mask
 
     @property
     def chain(self) -> KinematicChain:
@@ -86,6 +88,15 @@ class BodyModel:
         as the spine, to the pelvis)."""
         skin = self.skin  # KinematicChain orders its joints depth-first from the root: the root is joint 0
         return np.where(skin.influence_joints == 0, skin.influence_weights, 0.0).sum(axis=1) >= 0.5
+
+    @cached_property
+    def covered(self) -> np.ndarray:
+        """(N,) bool: body vertices the skirt covers in the rest pose (core.tracker.skirt_model.SkirtModel.covers;
+        all False without a skirt). The images show cloth there; where the draped skirt's coarse faces or its
+        different shape let such a vertex show on the model's outline, it is matched to the real cloth's."""
+        if self.skirt is None:
+            return np.zeros(self.skin.n_vertices, bool)
+        return self.skirt.covers(self.skin.rest_vertices)
 
     def posed(self, x: np.ndarray) -> tuple[ChainPose, np.ndarray]:
         """Forward kinematics of pose ``x`` and the (N, 3) posed vertices, metres."""
@@ -101,7 +112,11 @@ class BodyModel:
         key = x.tobytes()
         if self._last is not None and self._last[0] == key and self._last[1] is cloth:
             return self._last[2]
-        fk, V = self.posed(x)
+        if self._last_body is not None and self._last_body[0] == key:  # the same pose, another cloth state
+            fk, V = self._last_body[1:]
+        else:
+            fk, V = self.posed(x)
+            self._last_body = (key, fk, V)
         if self.skirt is None:
             out = PosedModel(x.copy(), fk, V, self.skin)
         else:
@@ -126,7 +141,23 @@ class BodyModel:
             return sil.mask
         out = posed.masks.get(camera.name)
         if out is None or out.shape != shape:
-            out = posed.masks[camera.name] = self.renderer.render_mask(posed.vertices, camera)
+            if self.skirt is None:
+                out = self.renderer.render_mask(posed.vertices, camera)
+            else:  # the body's part is kept per pose: wind trials re-drape the skirt on the same body
+                out = self._body_mask(posed, camera) | self.renderer.render_mask(
+                    posed.vertices, camera, slice(len(self.faces), None))
+            posed.masks[camera.name] = out
+        return out
+
+    def _body_mask(self, posed: PosedModel, camera: Camera) -> np.ndarray:
+        """(H, W) bool mask of the body's faces alone at ``posed.x`` (remembered for the last pose)."""
+        key = posed.x.tobytes()
+        if self._body_masks[0] != key:
+            self._body_masks = (key, {})
+        out = self._body_masks[1].get(camera.name)
+        if out is None or out.shape != (camera.size[1], camera.size[0]):
+            out = self._body_masks[1][camera.name] = self.renderer.render_mask(
+                posed.vertices, camera, slice(0, len(self.faces)))
         return out
 
     def rest_centroid(self) -> np.ndarray:

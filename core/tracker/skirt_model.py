@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..cloth.frame import invert_transform, transform_points
 from ..cloth import CollisionBody, DrapeParams, DrapeResult, SkirtGrid, SurfaceSampler, Wind, drape_skirt, hanging_bones
 from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.skinning import Skin
@@ -82,6 +83,21 @@ class SkirtModel:
     def n_particles(self) -> int:
         r, c = self.grid.shape
         return r * c
+
+    def covers(self, points: np.ndarray, margin: float = 0.01) -> np.ndarray:
+        """(N,) bool: rest-pose (N, 3) world ``points`` (metres) inside the skirt's rest tube, between the
+        waistband's lowest and the hem's highest particle, within ``margin`` of the ring's widest radius
+        (interpolated between rings) about its centre."""
+        local = transform_points(invert_transform(self.pelvis_rest), np.asarray(points, float))
+        rings = self.grid.local
+        z = rings[..., 2].mean(axis=1)
+        centre = rings[..., :2].mean(axis=1)
+        radius = np.linalg.norm(rings[..., :2] - centre[:, None], axis=-1).max(axis=1)
+        order = np.argsort(z)
+        h = local[:, 2]
+        cx, cy, r = (np.interp(h, z[order], v[order]) for v in (centre[:, 0], centre[:, 1], radius))
+        inside = np.hypot(local[:, 0] - cx, local[:, 1] - cy) <= r + margin
+        return inside & (h < rings[0, :, 2].min()) & (h > rings[-1, :, 2].max())
 
     def pelvis_world(self, fk: ChainPose) -> np.ndarray:
         """(4, 4) the pelvis frame posed by ``fk``."""

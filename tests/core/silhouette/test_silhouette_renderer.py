@@ -66,6 +66,21 @@ class TestSilhouetteRenderer:
         b = SilhouetteRenderer(f, len(v), cull_backfaces=True).render(v, cam).mask
         assert (a ^ b).sum() <= 0.002 * a.sum()
 
+    def test_mask_of_parts(self, sphere_mesh, make_icosphere, make_axis_camera):
+        # a closed sphere (culled) and a double-sided one beside it: the parts' masks OR-ed are the whole mask
+        v_big, f_big = sphere_mesh
+        v_small, f_small = make_icosphere(3, 0.2, (0.45, 0.1, -0.6))
+        v = np.concatenate([v_big, v_small])
+        f = np.concatenate([f_big, f_small + len(v_big)])
+        double = np.r_[np.zeros(len(f_big), bool), np.ones(len(f_small), bool)]
+        r = SilhouetteRenderer(f, len(v), cull_backfaces=True, double_sided=double)
+        cam = make_axis_camera(4.0)
+        whole = r.render_mask(v, cam)
+        big, small = r.render_mask(v, cam, slice(0, len(f_big))), r.render_mask(v, cam, slice(len(f_big), None))
+        np.testing.assert_array_equal(big | small, whole)
+        np.testing.assert_array_equal(big, SilhouetteRenderer(f_big, len(v_big), cull_backfaces=True).render_mask(v_big, cam))
+        assert (small & ~big).sum() > 100  # the small sphere shows beside the big one
+
     def test_vertex_count_mismatch(self, sphere_mesh, make_axis_camera):
         v, f = sphere_mesh
         with pytest.raises(ValueError, match="body: 10 vertices"):

@@ -76,6 +76,23 @@ class TestSkirtModelDrape:
         assert b is not a and b.skirt.result.iterations <= a.skirt.result.iterations
 
 
+    def test_masks_of_wind_trials_on_one_pose(self):
+        # the body's part of the mask is kept per pose: a wind trial re-drapes only the skirt
+        model = skirted(capsule_model())
+        cam = ring_cameras()[0]
+        x = walk_poses(model, 1)[0]
+        calm = model.pose(x)
+        windy = model.pose(x, ClothState(wind=Wind(direction=np.array([0.0, 1.0, 0.0]), force_deg=25.0)))
+        assert windy.fk is calm.fk  # the same pose is skinned once
+        for posed in (calm, windy):
+            np.testing.assert_array_equal(model.mask(posed, cam), model.renderer.render_mask(posed.vertices, cam))
+        assert (model.mask(calm, cam) ^ model.mask(windy, cam)).sum() > 20
+        y = x.copy()
+        y[model.chain.layout.index("shin.L:0")] += 0.4  # another pose: its own body mask
+        bent = model.pose(y)
+        np.testing.assert_array_equal(model.mask(bent, cam), model.renderer.render_mask(bent.vertices, cam))
+
+
 class TestTrackWithSkirt:
     def test_cloth_model_tracks_a_skirted_walk(self):
         # A skirt to just above the knees: the capsule subject has no torso, so with its knees hidden too the
