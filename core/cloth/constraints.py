@@ -123,6 +123,17 @@ def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, r
     return groups
 
 
+def _out_of_reach(worsts: list[float], window: int, max_stretch: float, left: int) -> bool:
+    """True when the worst edge's stretch, shrinking at its rate over the last ``window`` sweeps, would
+    still exceed ``max_stretch`` after the ``left`` sweeps of the budget (or does not shrink at all)."""
+    if len(worsts) <= window or worsts[-1] <= max_stretch:
+        return False
+    rate = worsts[-1] / worsts[-1 - window]
+    if rate >= 1.0:
+        return True
+    return worsts[-1] * rate ** (left / window) > max_stretch
+
+
 def _stalled(history: list[float], window: int) -> bool:
     """True when the best value of the last ``window`` sweeps is not 1 % below the best before."""
     return len(history) > window and min(history[-window:]) > (1.0 - 1e-2) * min(history[:-window])
@@ -134,7 +145,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 collider: Collider | None = None, margin: float = 0.0,
                 stall: int = 5, distance: np.ndarray | None = None,
                 max_move: float | None = None,
-                stall_weights: np.ndarray | None = None, relaxation: float = 1.0) -> tuple[np.ndarray, int]:
+                stall_weights: np.ndarray | None = None, relaxation: float = 1.0,
+                give_up_after: int = 0) -> tuple[np.ndarray, int]:
     """Pull stretched free edges of a (R, C, 3) grid back to rest length.
 
     Args:
@@ -163,6 +175,9 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         relaxation: over-relaxation factor of each projection, in (0, 2) (1 = plain
             projection onto ``target``; above 1 an edge is pulled a little shorter, which
             compression allows, and the sweeps converge faster).
+        give_up_after: from this many sweeps on (0 = never), stop once the worst edge, shrinking at its
+            rate over the last ``stall`` sweeps, cannot reach ``max_stretch`` within the budget left
+            (infeasible contacts: the remaining sweeps would change little).
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
     """
@@ -184,6 +199,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     if max_move is None:
         max_move = _PUSH_BOUND - margin
     groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
+    switch_pending = w_stall is not None and not np.array_equal(w_stall, w)  # a switch that changes something
     lower = np.full((R, C), -np.inf) if distance is None else np.ascontiguousarray(
         np.asarray(distance, dtype=np.float64)[:, order])
     back = np.argsort(order)
@@ -243,7 +259,10 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             # switch to the stall weights
             groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target,
                                       relaxation)
-            w_stall, history, worsts = None, [], []
+            w_stall, history, worsts, switch_pending = None, [], [], False
         elif _stalled(history, stall):
             break  # stalled: the remaining constraints are infeasible (or nearly so)
+        elif 0 < give_up_after <= sweeps and not switch_pending and _out_of_reach(
+                worsts, stall, max_stretch, max_iterations - sweeps):
+            break
     return X[:, back], sweeps

@@ -40,6 +40,9 @@ class DrapeParams:
             raised thigh the columns beside the one lying along it hang straight down, their rings many
             times their rest length; sweeps between the iterations pull them up against the thigh into
             the tent a physical skirt makes, and the iterations then lay them on it.
+        reconstrain_give_up_after: from this many sweeps on (0 = never), the reconstraining stops once its
+            worst edge cannot reach ``max_stretch`` at its recent rate within the sweeps left
+            (core.cloth.constraints.reconstrain).
     """
 
     threshold: float = 0.01
@@ -57,6 +60,7 @@ class DrapeParams:
     contact_slide: float = 0.5
     ring_coupling_every: int = 0
     ring_coupling_sweeps: int = 3
+    reconstrain_give_up_after: int = 0
 
     def __post_init__(self) -> None:
         for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):
@@ -65,7 +69,8 @@ class DrapeParams:
                 raise ValueError(f"DrapeParams: {label} must be positive, got {v}")
         if self.max_stretch < 1.0:
             raise ValueError(f"DrapeParams: max_stretch must be >= 1, got {self.max_stretch}")
-        if min(self.iterations, self.reconstrain_iterations, self.ring_coupling_every, self.ring_coupling_sweeps) < 0:
+        if min(self.iterations, self.reconstrain_iterations, self.ring_coupling_every, self.ring_coupling_sweeps,
+               self.reconstrain_give_up_after) < 0:
             raise ValueError("DrapeParams: iteration counts must be >= 0")
         if not 0 < self.reconstrain_relaxation < 2:
             raise ValueError("DrapeParams: reconstrain_relaxation must be in (0, 2), got "

@@ -222,7 +222,8 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
                             params.reconstrain_iterations, params.reconstrain_target,
                             collider=body, margin=params.margin,
                             distance=state.sd, stall_weights=slide,
-                            relaxation=params.reconstrain_relaxation)
+                            relaxation=params.reconstrain_relaxation,
+                            give_up_after=params.reconstrain_give_up_after)
     slid = state.fixed & np.any(P != state.P, axis=-1)
     movable = ~state.pinned
     # bounded: reconstraining kept every particle out of the body or within its reach

@@ -140,13 +140,16 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
 def skirt_row_weights(model: BodyModel, posed: PosedModel, model_idx: np.ndarray, settings: TrackerSettings
                       ) -> np.ndarray:
     """(M,) weight factor of each correspondence's model point: 1 on the body, ``pelvis_rim_weight`` on body
-    vertices bound to the pelvis (the lower torso above the waistband), ``skirt_weight`` on the draped skirt,
+    vertices bound to the pelvis (the lower torso above the waistband), ``covered_body_weight`` (when set) on
+    body vertices the skirt covers in the rest pose (BodyModel.covered), ``skirt_weight`` on the draped skirt,
     ``skirt_waist_weight`` (when set) on skirt particles that hang from the pelvis (the waist's free cloth, whose
     outline moves with the hidden pelvis' tilt rather than with the legs)."""
     n = model.skin.n_vertices
     out = np.ones(model_idx.size)
     body = np.flatnonzero(model_idx < n)
     out[body[model.root_bound[model_idx[body]]]] = settings.pelvis_rim_weight
+    if settings.covered_body_weight is not None:
+        out[body[model.covered[model_idx[body]]]] = settings.covered_body_weight
     on = model_idx >= n
     if not on.any() or posed.skirt is None:
         return out

@@ -91,12 +91,14 @@ class BodyModel:
 
     @cached_property
     def covered(self) -> np.ndarray:
-        """(N,) bool: body vertices the skirt covers in the rest pose (core.tracker.skirt_model.SkirtModel.covers;
+        """(N,) bool: body vertices the skirt draped on the rest pose covers (core.tracker.skirt_model.SkirtModel.covers;
         all False without a skirt). The images show cloth there; where the draped skirt's coarse faces or its
         different shape let such a vertex show on the model's outline, it is matched to the real cloth's."""
         if self.skirt is None:
             return np.zeros(self.skin.n_vertices, bool)
-        return self.skirt.covers(self.skin.rest_vertices)
+        fk, V = self.posed(np.zeros(self.chain.layout.size))
+        rest = self.skirt.drape(fk, V).result.draped_local
+        return self.skirt.covers(self.skin.rest_vertices, rest)
 
     def posed(self, x: np.ndarray) -> tuple[ChainPose, np.ndarray]:
         """Forward kinematics of pose ``x`` and the (N, 3) posed vertices, metres."""

@@ -53,8 +53,16 @@ class TrackerSettings:
             four 240-frame skirt takes knee 1.50 deg on average against 1.66 with 1.0, the degraded walk 1.23
             against 1.79, the knee bend's hip flexion 3.99 against 3.61 (docs/BENCHMARKS.md, session 8).
         pelvis_rim_weight: with a skirt, weight of correspondences on body vertices bound to the pelvis
-            (core.tracker.model.BodyModel.root_bound: the lower torso above the waistband), the only visible
-            part of the pelvis whose tilt the skirt hides.
+            (core.tracker.model.BodyModel.root_bound) that the skirt does not cover (``covered_body_weight``):
+            the lower torso above the waistband, the only visible part of the pelvis whose tilt the skirt hides.
+        covered_body_weight: with a skirt, the weight of correspondences on body vertices the skirt covers in the
+            rest pose (core.tracker.model.BodyModel.covered: inside the skirt's rest tube, between waistband and
+            hem) instead of their own (1, or ``pelvis_rim_weight``); None = their own. The images show cloth
+            there: where such a vertex comes out on the model's outline (between the draped skirt's coarse
+            faces, or where the draping lies tighter than the real cloth) it is matched to the real cloth's
+            outline. At ``pelvis_rim_weight`` on the covered hips, a fit from the true pose of the knee bend's
+            frames 95-135 tilted the pelvis forward by 3.1 deg (hips +4.1); at 0.5 by 0.4 (hips +1.1). Over 240
+            frames: knee bend hip flexion 3.99 -> 1.55 deg, knee-up 3.90 -> 1.35 (docs/BENCHMARKS.md, session 10).
         skirt_waist_weight: the same for the skirt particles that hang from the pelvis (not from a leg);
             None = ``skirt_weight``. The free cloth below the waist swings (physical cloth lags, the kinematic
             draping does not), and its outline can only be matched by tilting the hidden pelvis, with both
@@ -122,6 +130,7 @@ class TrackerSettings:
     skirt_weight: float = 0.5
     pelvis_rim_weight: float = 3.0
     skirt_waist_weight: float | None = 0.2
+    covered_body_weight: float | None = 0.5
     wind_search_rounds: int = 2
     wind_turn_deg: float = 45.0
     wind_force_step_deg: float = 10.0

@@ -84,12 +84,13 @@ class SkirtModel:
         r, c = self.grid.shape
         return r * c
 
-    def covers(self, points: np.ndarray, margin: float = 0.01) -> np.ndarray:
-        """(N,) bool: rest-pose (N, 3) world ``points`` (metres) inside the skirt's rest tube, between the
+    def covers(self, points: np.ndarray, rings: np.ndarray | None = None, margin: float = 0.01) -> np.ndarray:
+        """(N,) bool: rest-pose (N, 3) world ``points`` (metres) inside the skirt's tube, between the
         waistband's lowest and the hem's highest particle, within ``margin`` of the ring's widest radius
-        (interpolated between rings) about its centre."""
+        (interpolated between rings) about its centre. ``rings``: (R, C, 3) pelvis-frame particles of the tube
+        (default: the rest grid; a skirt from measures may lie inside the body until draped)."""
         local = transform_points(invert_transform(self.pelvis_rest), np.asarray(points, float))
-        rings = self.grid.local
+        rings = self.grid.local if rings is None else np.asarray(rings, float)
         z = rings[..., 2].mean(axis=1)
         centre = rings[..., :2].mean(axis=1)
         radius = np.linalg.norm(rings[..., :2] - centre[:, None], axis=-1).max(axis=1)

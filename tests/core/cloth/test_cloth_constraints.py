@@ -79,6 +79,31 @@ class TestReconstrain:
         assert np.linalg.norm(Q[3, 4] - P[3, 4]) > 0.01  # the contact slid
         np.testing.assert_array_equal(Q[0], P[0])
 
+    def test_giving_up_when_out_of_reach(self) -> None:
+        # two contacts 1.8 x their chain's rest length apart, sliding slowly (weight 0.01): the full budget
+        # ends above the threshold anyway, so the rule stops at its first chance
+        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
+        fixed = np.zeros((6, 12), bool)
+        fixed[0] = True
+        fixed[3, [2, 4]] = True
+        P = g.local.copy()
+        P[3, 4] += 0.8 * (P[3, 4] - P[3, 3])
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        slow = np.where(fixed, 0.01, 1.0)
+        slow[0] = 0.0
+        full, n_full = reconstrain(P, slow, rv, rh, MAX_STRETCH, 60)
+        early, n_early = reconstrain(P, slow, rv, rh, MAX_STRETCH, 60, give_up_after=10)
+        assert n_full == 60 and n_early == 10
+        assert MAX_STRETCH < free_edge_stretch(full, fixed, rv, rh) < free_edge_stretch(early, fixed, rv, rh)
+        # contacts sliding fast enough to meet the threshold within the budget: never given up on
+        quick = np.where(fixed, 0.03, 1.0)
+        quick[0] = 0.0
+        a = reconstrain(P, quick, rv, rh, MAX_STRETCH, 60)
+        b = reconstrain(P, quick, rv, rh, MAX_STRETCH, 60, give_up_after=5)
+        assert a[1] == b[1] < 60
+        np.testing.assert_array_equal(a[0], b[0])
+        assert free_edge_stretch(b[0], fixed, rv, rh) <= MAX_STRETCH + 1e-12
+
     def test_a_pull_across_a_limb_stops_at_it(self) -> None:
         # a free particle at x = +0.15 tied (rest 5 cm) to a fixed one at x = -0.15 across a
         # vertical cylinder of radius 8 cm: the straight pull would carry it through the limb

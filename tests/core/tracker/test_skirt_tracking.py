@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from drapecap.core.cloth import Wind, skirt_from_measures
@@ -164,24 +166,49 @@ class TestSkirtRowWeights:
         joints = posed.skirt.joints
         waist = int(np.flatnonzero(joints == model.skirt.root_joint)[0])
         leg = int(np.flatnonzero(joints != model.skirt.root_joint)[0])
-        pelvis = int(np.flatnonzero(model.skin.influence_joints[:, 0] == 0)[0])
-        thigh = int(np.flatnonzero(model.skin.influence_joints[:, 0] == 1)[0])
-        idx = np.array([thigh, pelvis, n + waist, n + leg])
+        bound = model.skin.influence_joints[:, 0]
+        pelvis = int(np.flatnonzero((bound == 0) & ~model.covered)[0])  # above the waistband
+        shin = int(np.flatnonzero((bound == 2) & ~model.covered)[0])  # below the hem
+        hip = int(np.flatnonzero((bound == 0) & model.covered)[0])
+        upper_thigh = int(np.flatnonzero((bound == 1) & model.covered)[0])
+        idx = np.array([shin, pelvis, hip, upper_thigh, n + waist, n + leg])
         w = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=0.2,
-                                                                 pelvis_rim_weight=3.0))
-        np.testing.assert_array_equal(w, [1.0, 3.0, 0.2, 0.7])
+                                                                 pelvis_rim_weight=3.0, covered_body_weight=0.4))
+        np.testing.assert_array_equal(w, [1.0, 3.0, 0.4, 0.4, 0.2, 0.7])
         same = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=None,
-                                                                    pelvis_rim_weight=1.0))
-        np.testing.assert_array_equal(same, [1.0, 1.0, 0.7, 0.7])
+                                                                    pelvis_rim_weight=1.0, covered_body_weight=None))
+        np.testing.assert_array_equal(same, [1.0, 1.0, 1.0, 1.0, 0.7, 0.7])
 
     def test_body_rows_weight_only_the_pelvis(self):
         model = skirted(capsule_model())
         posed = model.pose(walk_poses(model, 1)[0])
+        settings = TrackerSettings(covered_body_weight=None)
         legs = np.flatnonzero(model.skin.influence_joints[:, 0] != 0)[:5]
-        np.testing.assert_array_equal(skirt_row_weights(model, posed, legs, TrackerSettings()), np.ones(5))
+        np.testing.assert_array_equal(skirt_row_weights(model, posed, legs, settings), np.ones(5))
         both = np.r_[legs, np.flatnonzero(model.skin.influence_joints[:, 0] == 0)[:2]]
-        w = skirt_row_weights(model, posed, both, TrackerSettings(pelvis_rim_weight=2.5))
+        w = skirt_row_weights(model, posed, both, replace(settings, pelvis_rim_weight=2.5))
         np.testing.assert_array_equal(w, [1.0] * 5 + [2.5] * 2)
+
+
+class TestCovered:
+    def test_the_skirt_covers_hips_and_upper_thighs(self):
+        model = skirted(capsule_model())  # waistband at 0.95 m, hem 0.5 m below it
+        z = model.skin.rest_vertices[:, 2]
+        covered = model.covered
+        assert covered.any() and not covered[(z > 0.96) | (z < 0.44)].any()
+        assert covered[(z < 0.9) & (z > 0.5)].all()  # the skirt draped on the rest pose hangs around them
+        assert not capsule_only(model).covered.any()
+
+    def test_outside_the_tube_is_not_covered(self):
+        model = skirted(capsule_model())
+        skirt = model.skirt
+        rest = skirt.grid.place(skirt.pelvis_rest)
+        ring = rest[4]
+        centre = ring.mean(axis=0)
+        out = centre + 1.3 * (ring[0] - centre)  # beyond the ring, at its height: a hand beside the hip
+        inside = centre + 0.7 * (ring[0] - centre)
+        np.testing.assert_array_equal(skirt.covers(np.array([out, inside, centre + [0, 0, 0.1]])),
+                                      [False, True, True])
 
 
 class TestSearchPelvisTilt:
