@@ -123,15 +123,20 @@ def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, r
     return groups
 
 
+_GIVE_UP_SLACK = 1.5  # projected misses smaller than this factor are not given up on (see _out_of_reach)
+
+
 def _out_of_reach(worsts: list[float], window: int, max_stretch: float, left: int) -> bool:
     """True when the worst edge's stretch, shrinking at its rate over the last ``window`` sweeps, would
-    still exceed ``max_stretch`` after the ``left`` sweeps of the budget (or does not shrink at all)."""
+    still exceed ``_GIVE_UP_SLACK * max_stretch`` after the ``left`` sweeps of the budget (or does not shrink
+    at all). The slack: contacts that slide slowly at first speed up (the spread legs with a frontal wind
+    meet the threshold in the budget; without slack they were given up at stretch 1.21)."""
     if len(worsts) <= window or worsts[-1] <= max_stretch:
         return False
     rate = worsts[-1] / worsts[-1 - window]
     if rate >= 1.0:
         return True
-    return worsts[-1] * rate ** (left / window) > max_stretch
+    return worsts[-1] * rate ** (left / window) > _GIVE_UP_SLACK * max_stretch
 
 
 def _stalled(history: list[float], window: int) -> bool:

@@ -42,7 +42,9 @@ class DrapeParams:
             the tent a physical skirt makes, and the iterations then lay them on it.
         reconstrain_give_up_after: from this many sweeps on (0 = never), the reconstraining stops once its
             worst edge cannot reach ``max_stretch`` at its recent rate within the sweeps left
-            (core.cloth.constraints.reconstrain).
+            (core.cloth.constraints.reconstrain). Where contacts hold the cloth too far apart (a ring around
+            both thighs in a deep knee bend) the 30 sweeps ended at stretch 4.0 and cost 20 of the draping's 27
+            ms; from sweep 10 they stop at 10.8 on average (stretch 4.5); feasible drapings are not affected.
     """
 
     threshold: float = 0.01
@@ -60,7 +62,7 @@ class DrapeParams:
     contact_slide: float = 0.5
     ring_coupling_every: int = 0
     ring_coupling_sweeps: int = 3
-    reconstrain_give_up_after: int = 0
+    reconstrain_give_up_after: int = 10
 
     def __post_init__(self) -> None:
         for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):

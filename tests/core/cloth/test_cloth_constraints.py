@@ -80,23 +80,23 @@ class TestReconstrain:
         np.testing.assert_array_equal(Q[0], P[0])
 
     def test_giving_up_when_out_of_reach(self) -> None:
-        # two contacts 1.8 x their chain's rest length apart, sliding slowly (weight 0.01): the full budget
-        # ends above the threshold anyway, so the rule stops at its first chance
+        # two contacts 3.5 x their chain's rest length apart, sliding slowly (weight 0.006): the full budget
+        # ends far above the threshold anyway (2.14), so the rule stops early
         g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
         fixed = np.zeros((6, 12), bool)
         fixed[0] = True
         fixed[3, [2, 4]] = True
         P = g.local.copy()
-        P[3, 4] += 0.8 * (P[3, 4] - P[3, 3])
+        P[3, 4] += 2.5 * (P[3, 4] - P[3, 3])
         rv, rh = g.rest_vertical, g.rest_horizontal
-        slow = np.where(fixed, 0.01, 1.0)
+        slow = np.where(fixed, 0.006, 1.0)
         slow[0] = 0.0
         full, n_full = reconstrain(P, slow, rv, rh, MAX_STRETCH, 60)
         early, n_early = reconstrain(P, slow, rv, rh, MAX_STRETCH, 60, give_up_after=10)
-        assert n_full == 60 and n_early == 10
+        assert n_full == 60 and 10 <= n_early < 20
         assert MAX_STRETCH < free_edge_stretch(full, fixed, rv, rh) < free_edge_stretch(early, fixed, rv, rh)
         # contacts sliding fast enough to meet the threshold within the budget: never given up on
-        quick = np.where(fixed, 0.03, 1.0)
+        quick = np.where(fixed, 0.04, 1.0)
         quick[0] = 0.0
         a = reconstrain(P, quick, rv, rh, MAX_STRETCH, 60)
         b = reconstrain(P, quick, rv, rh, MAX_STRETCH, 60, give_up_after=5)
