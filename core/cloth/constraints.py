@@ -181,8 +181,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             projection onto ``target``; above 1 an edge is pulled a little shorter, which
             compression allows, and the sweeps converge faster).
         give_up_after: from this many sweeps on (0 = never), stop once the worst edge, shrinking at its
-            rate over the last ``stall`` sweeps, cannot reach ``max_stretch`` within the budget left
-            (infeasible contacts: the remaining sweeps would change little).
+            rate over the last ``stall`` sweeps, would still exceed ``max_stretch`` by half again at the end of
+            the budget (:func:`_out_of_reach`; contacts too far apart: the remaining sweeps change little).
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
     """

@@ -41,10 +41,11 @@ class DrapeParams:
             times their rest length; sweeps between the iterations pull them up against the thigh into
             the tent a physical skirt makes, and the iterations then lay them on it.
         reconstrain_give_up_after: from this many sweeps on (0 = never), the reconstraining stops once its
-            worst edge cannot reach ``max_stretch`` at its recent rate within the sweeps left
-            (core.cloth.constraints.reconstrain). Where contacts hold the cloth too far apart (a ring around
-            both thighs in a deep knee bend) the 30 sweeps ended at stretch 4.0 and cost 20 of the draping's 27
-            ms; from sweep 10 they stop at 10.8 on average (stretch 4.5); feasible drapings are not affected.
+            worst edge, at its recent rate, would still exceed ``max_stretch`` by half again at the end of the
+            budget (core.cloth.constraints.reconstrain). Where contacts hold the cloth too far apart (a ring
+            around both thighs in a deep knee bend) the 30 sweeps ended at stretch 4.0 and cost 21 of the
+            draping's 28 ms; given up from sweep 10 they stop at 11.7 on average (stretch 4.5, the draping
+            17 ms); drapings that meet the threshold are not affected (docs/BENCHMARKS.md, session 10).
     """
 
     threshold: float = 0.01

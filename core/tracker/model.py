@@ -91,9 +91,10 @@ class BodyModel:
 
     @cached_property
     def covered(self) -> np.ndarray:
-        """(N,) bool: body vertices the skirt draped on the rest pose covers (core.tracker.skirt_model.SkirtModel.covers;
-        all False without a skirt). The images show cloth there; where the draped skirt's coarse faces or its
-        different shape let such a vertex show on the model's outline, it is matched to the real cloth's."""
+        """(N,) bool: body vertices the skirt draped on the rest pose covers
+        (core.tracker.skirt_model.SkirtModel.covers; all False without a skirt). The images show cloth there;
+        where the draped skirt's coarse faces or its different shape let such a vertex show on the model's
+        outline, it is matched to the real cloth's."""
         if self.skirt is None:
             return np.zeros(self.skin.n_vertices, bool)
         fk, V = self.posed(np.zeros(self.chain.layout.size))

@@ -56,13 +56,14 @@ class TrackerSettings:
             (core.tracker.model.BodyModel.root_bound) that the skirt does not cover (``covered_body_weight``):
             the lower torso above the waistband, the only visible part of the pelvis whose tilt the skirt hides.
         covered_body_weight: with a skirt, the weight of correspondences on body vertices the skirt covers in the
-            rest pose (core.tracker.model.BodyModel.covered: inside the skirt's rest tube, between waistband and
-            hem) instead of their own (1, or ``pelvis_rim_weight``); None = their own. The images show cloth
-            there: where such a vertex comes out on the model's outline (between the draped skirt's coarse
-            faces, or where the draping lies tighter than the real cloth) it is matched to the real cloth's
-            outline. At ``pelvis_rim_weight`` on the covered hips, a fit from the true pose of the knee bend's
-            frames 95-135 tilted the pelvis forward by 3.1 deg (hips +4.1); at 0.5 by 0.4 (hips +1.1). Over 240
-            frames: knee bend hip flexion 3.99 -> 1.55 deg, knee-up 3.90 -> 1.35 (docs/BENCHMARKS.md, session 10).
+            rest pose (core.tracker.model.BodyModel.covered: inside the tube of the skirt draped on the rest
+            pose, between waistband and hem) instead of their own (1, or ``pelvis_rim_weight``); None = their
+            own. The images show cloth there: where such a vertex comes out on the model's outline (between the
+            draped skirt's coarse faces, or where the draping lies tighter than the real cloth) it is matched to
+            the real cloth's outline. At ``pelvis_rim_weight`` on the covered hips, a fit from the true pose of
+            the knee bend's frames 95-130 tilted the pelvis forward by 3.1 deg (hips +4.1); at 0.5 by 0.3 (hips
+            +1.0). Over 240 frames: knee bend hip flexion 3.99 -> 1.55 deg, knee-up 3.90 -> 1.35; with the
+            reconstraining's give-up rule too 1.38 / 1.70 (docs/BENCHMARKS.md, session 10).
         skirt_waist_weight: the same for the skirt particles that hang from the pelvis (not from a leg);
             None = ``skirt_weight``. The free cloth below the waist swings (physical cloth lags, the kinematic
             draping does not), and its outline can only be matched by tilting the hidden pelvis, with both
