@@ -204,7 +204,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     if max_move is None:
         max_move = _PUSH_BOUND - margin
     groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
-    switch_pending = w_stall is not None and not np.array_equal(w_stall, w)  # a switch that changes something
+    idle_switch = w_stall is not None and np.array_equal(w_stall, w)  # the stall weights change nothing
     lower = np.full((R, C), -np.inf) if distance is None else np.ascontiguousarray(
         np.asarray(distance, dtype=np.float64)[:, order])
     back = np.argsort(order)
@@ -264,10 +264,10 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             # switch to the stall weights
             groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target,
                                       relaxation)
-            w_stall, history, worsts, switch_pending = None, [], [], False
+            w_stall, history, worsts = None, [], []
         elif _stalled(history, stall):
             break  # stalled: the remaining constraints are infeasible (or nearly so)
-        elif 0 < give_up_after <= sweeps and not switch_pending and _out_of_reach(
+        elif 0 < give_up_after <= sweeps and (w_stall is None or idle_switch) and _out_of_reach(
                 worsts, stall, max_stretch, max_iterations - sweeps):
             break
     return X[:, back], sweeps

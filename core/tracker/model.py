@@ -74,7 +74,6 @@ class BodyModel:
         self.renderer = SilhouetteRenderer(faces, n, rim_tolerance=0.75, cull_backfaces=True, name=self.skin.name,
                                            double_sided=double)
         self._last: tuple[bytes, ClothState | None, PosedModel] | None = None
-        self._last_body: tuple[bytes, ChainPose, np.ndarray] | None = None
         self._body_masks: tuple[bytes, dict[str, np.ndarray]] = (b"", {})  # pose -> camera name -> mask
 
     @property
@@ -97,7 +96,7 @@ class BodyModel:
         outline, it is matched to the real cloth's."""
         if self.skirt is None:
             return np.zeros(self.skin.n_vertices, bool)
-        fk, V = self.posed(np.zeros(self.chain.layout.size))
+        fk, V = self.posed(self.chain.rest_pose())
         rest = self.skirt.drape(fk, V).result.draped_local
         return self.skirt.covers(self.skin.rest_vertices, rest)
 
@@ -113,13 +112,13 @@ class BodyModel:
         """
         x = np.asarray(x, dtype=np.float64)
         key = x.tobytes()
-        if self._last is not None and self._last[0] == key and self._last[1] is cloth:
-            return self._last[2]
-        if self._last_body is not None and self._last_body[0] == key:  # the same pose, another cloth state
-            fk, V = self._last_body[1:]
+        if self._last is not None and self._last[0] == key:
+            if self._last[1] is cloth:
+                return self._last[2]
+            last = self._last[2]  # the same pose, another cloth state: the body is posed already
+            fk, V = last.fk, last.vertices[:self.skin.n_vertices]
         else:
             fk, V = self.posed(x)
-            self._last_body = (key, fk, V)
         if self.skirt is None:
             out = PosedModel(x.copy(), fk, V, self.skin)
         else:
