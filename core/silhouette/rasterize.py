@@ -58,9 +58,7 @@ def fill_triangles(uv: np.ndarray, faces: np.ndarray, size: tuple[int, int]) -> 
     out = np.zeros((h, w), bool)
     if not len(faces):
         return out
-    tri = np.asarray(uv, np.float64)[np.asarray(faces)]                 # (M, 3, 2)
-    tri = np.take_along_axis(tri, np.argsort(tri[:, :, 1], axis=1)[:, :, None], axis=1)
-    tops = tri.reshape(-1, 6)                                            # top, middle, bottom (u, v)
+    tops = _corners_by_row(np.asarray(uv, np.float64), np.asarray(faces))  # top, middle, bottom (u, v)
     tx, ty, mx, my, bx, by = tops.T
     with np.errstate(invalid="ignore"):
         area = (bx - tx) * (my - ty) - (by - ty) * (mx - tx)
@@ -95,6 +93,21 @@ def fill_triangles(uv: np.ndarray, faces: np.ndarray, size: tuple[int, int]) -> 
     return out
 
 
+def _corners_by_row(uv: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(M, 6) corners of the (M, 3) triangles over (N, 2) pixel vertices sorted by v (top, middle, bottom as
+    u, v; ties keep the faces' order): three compare-swaps of the vertex indices, then one gather."""
+    v = uv[:, 1]
+    a, b, c = faces[:, 0], faces[:, 1], faces[:, 2]
+    va, vb, vc = v.take(a), v.take(b), v.take(c)
+    s = vb < va
+    a, b, va, vb = np.where(s, b, a), np.where(s, a, b), np.where(s, vb, va), np.where(s, va, vb)
+    s = vc < vb
+    b, c, vb = np.where(s, c, b), np.where(s, b, c), np.where(s, vc, vb)
+    s = vb < va
+    a, b = np.where(s, b, a), np.where(s, a, b)
+    return uv.take(np.stack([a, b, c], axis=1), axis=0).reshape(-1, 6)
+
+
 _ROW_CLASSES = (2, 4, 8, 16, 32, 64)  # row-count classes of the vectorised fill
 _CHUNK = 1 << 18  # triangle rows per numpy pass
 
@@ -114,21 +127,23 @@ def _runs(tops: np.ndarray, v0: np.ndarray, v1: np.ndarray, n_rows: int, x0: int
     past where they end."""
     tx, ty, mx, my, bx, by = (c[:, None] for c in tops.T)
     V = v0[:, None] + np.arange(n_rows, dtype=np.float64)[None, :]       # (n, rows) pixel-centre rows
-    live = V <= v1[:, None]
     k_long, tol_long = _edge_slope(tx, ty, bx, by)
     k_top, tol_top = _edge_slope(tx, ty, mx, my)
     k_bottom, tol_bottom = _edge_slope(mx, my, bx, by)
+    # no edge below the middle vertex: its row ends at the middle vertex (mx + (V - my) * 0 is exactly mx)
+    flat = by <= my
+    k_bottom, tol_bottom = np.where(flat, 0.0, k_bottom), np.where(flat, 0.0, tol_bottom)
     upper = V < my  # the short edge of a row: top -> middle above the middle vertex, middle -> bottom below
-    flat = by <= my  # no edge below the middle vertex: its row ends at the middle vertex
     with np.errstate(invalid="ignore"):
-        u_long = tx + (V - ty) * k_long
-        u_short = np.where(upper, tx + (V - ty) * k_top, np.where(flat, mx, mx + (V - my) * k_bottom))
-        tol_short = np.where(upper, tol_top, np.where(flat, 0.0, tol_bottom))
+        dy = V - ty
+        u_long = tx + dy * k_long
+        u_short = np.where(upper, tx + dy * k_top, mx + (V - my) * k_bottom)
+        tol_short = np.where(upper, tol_top, tol_bottom)
     us = np.maximum(np.ceil(np.minimum(u_long - tol_long, u_short - tol_short)), x0)
     ue = np.minimum(np.floor(np.maximum(u_long + tol_long, u_short + tol_short)), x1)
-    live &= us <= ue
-    row = (V[live].astype(np.intp) - y0) * cw - x0
-    return row + us[live].astype(np.intp), row + ue[live].astype(np.intp) + 1
+    live = np.flatnonzero((V <= v1[:, None]) & (us <= ue))
+    row = (V.reshape(-1).take(live).astype(np.intp) - y0) * cw - x0
+    return row + us.reshape(-1).take(live).astype(np.intp), row + ue.reshape(-1).take(live).astype(np.intp) + 1
 
 
 def mask_contours(mask: np.ndarray) -> list[np.ndarray]:

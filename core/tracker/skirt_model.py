@@ -63,6 +63,7 @@ class SkirtModel:
     vertex_joints: np.ndarray
     root_joint: int = 0
     params: DrapeParams = field(default_factory=DrapeParams)
+    _body: tuple[np.ndarray, CollisionBody] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def build(cls, body_skin: Skin, body_faces: np.ndarray, grid: SkirtGrid, pelvis_rest: np.ndarray,
@@ -104,6 +105,15 @@ class SkirtModel:
         """(4, 4) the pelvis frame posed by ``fk``."""
         return fk.joint_transforms[self.root_joint] @ self.pelvis_rest
 
+    def collision_body(self, body_vertices: np.ndarray) -> CollisionBody:
+        """The collision structure of the body posed at (N, 3) ``body_vertices``, metres; the last one is kept,
+        so the wind trials of a pose (the same body, other winds) build it once."""
+        if self._body is not None and np.array_equal(self._body[0], body_vertices):
+            return self._body[1]
+        body = CollisionBody.from_sampler(self.sampler, body_vertices)
+        self._body = (np.array(body_vertices, dtype=np.float64), body)
+        return body
+
     def drape(self, fk: ChainPose, body_vertices: np.ndarray, wind: Wind | None = None,
               start: np.ndarray | None = None) -> DrapedSkirt:
         """Drape on the body posed at (N, 3) ``body_vertices`` (metres) for the chain pose ``fk``.
@@ -111,7 +121,7 @@ class SkirtModel:
         Args:
             start: (R, C, 3) pelvis-frame warm start (``DrapeResult.draped_local`` of a nearby pose).
         """
-        body = CollisionBody.from_sampler(self.sampler, body_vertices)
+        body = self.collision_body(body_vertices)
         result = drape_skirt(self.grid, self.pelvis_world(fk), body, self.params, wind, start)
         joints = hanging_bones(result, body, self.vertex_joints, waist_bone=self.root_joint).reshape(-1)
         skin = Skin.from_posed_points(self.chain, fk, result.positions.reshape(-1, 3), joints, name=self.grid.name)

@@ -64,6 +64,16 @@ class TestFillTriangles:
                 expect |= inside
             assert (fill_triangles(uv, faces, (40, 30)) == expect).all(), trial
 
+    def test_corner_order_does_not_matter(self):
+        """Every ordering of each triangle's corners (ties in v among them) gives the same mask."""
+        rng = np.random.default_rng(3)
+        uv = np.round(rng.uniform(-5, 45, (60, 2)) * 2) / 2
+        uv[1::3, 1] = uv[0::3, 1]  # flat tops or bottoms
+        faces = np.arange(60).reshape(20, 3)
+        masks = {fill_triangles(uv, faces[:, list(p)], (40, 30)).tobytes()
+                 for p in ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0))}
+        assert len(masks) == 1
+
     def test_offscreen_and_empty(self):
         uv = np.array([[-50, -50], [-40, -50], [-50, -40]], float)
         assert not fill_triangles(uv, np.array([[0, 1, 2]]), (10, 10)).any()
