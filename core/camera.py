@@ -119,7 +119,10 @@ class Camera:
 
         Points behind the camera give meaningless pixels; check depth with ``world_to_camera``.
         """
-        Xc = self.world_to_camera(X)
+        return self.camera_to_pixels(self.world_to_camera(X), distort)
+
+    def camera_to_pixels(self, Xc: np.ndarray, distort: bool = True) -> np.ndarray:
+        """(N, 3) camera coordinates (``world_to_camera``) -> (N, 2) pixels, as :meth:`project`."""
         xn = Xc[:, :2] / Xc[:, 2:3]
         if distort:
             xn = self.distort_normalized(xn)

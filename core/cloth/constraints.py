@@ -112,6 +112,7 @@ def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, r
     (inf where neither end moves), relaxation x target length, 1 / rest, and the two ends'
     shares of a correction."""
     groups = []
+    rows = np.arange(R * C).reshape(R, C)
     for ia, ib, kind, ir in _edge_groups(R, C):
         rest = (rest_horizontal if kind == "h" else rest_vertical)[ir]
         wa, wb = w[ia], w[ib]
@@ -119,7 +120,9 @@ def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, r
         movable = wsum > 0
         share = np.where(movable, wsum, 1.0)
         groups.append((ia, ib, np.where(movable, (max_stretch * rest) ** 2, np.inf),
-                       relaxation * target * rest, 1.0 / rest, (wa / share)[..., None], (wb / share)[..., None]))
+                       (relaxation * target * rest).reshape(-1), (1.0 / rest).reshape(-1),
+                       (wa / share).reshape(-1, 1), (wb / share).reshape(-1, 1),
+                       rows[ia].reshape(-1), rows[ib].reshape(-1)))
     return groups
 
 
@@ -218,21 +221,21 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         excess = worst = 0.0
         if collider is not None:
             X0 = X.copy()
-        for ia, ib, limit2, goal, inv_rest, ka, kb in groups:
-            A, B = X[ia], X[ib]  # views into X
-            d = B - A
+        for ia, ib, limit2, goal, inv_rest, ka, kb, ra, rb in groups:
+            d = X[ib] - X[ia]
             L2 = np.einsum("...k,...k->...", d, d)
-            bad = L2 > limit2
-            if not bad.any():
+            bad = np.flatnonzero(L2 > limit2)  # only the stretched edges move their ends
+            if not bad.size:
                 continue
             changed = True
-            L = np.sqrt(L2)
-            ratio = (L * inv_rest)[bad]
+            L = np.sqrt(L2.reshape(-1).take(bad))
+            ratio = L * inv_rest.take(bad)
             excess += float(ratio.sum()) - max_stretch * ratio.size
             worst = max(worst, float(ratio.max()))
-            f = np.where(bad, relaxation - goal / L, 0.0)[..., None] * d
-            A += ka * f
-            B -= kb * f
+            f = (relaxation - goal.take(bad) / L)[:, None] * d.reshape(-1, 3).take(bad, axis=0)
+            a, b = ra.take(bad), rb.take(bad)  # no particle is in two edges of a group
+            scatter_rows(Xf, a, Xf.take(a, axis=0) + ka.take(bad, axis=0) * f)
+            scatter_rows(Xf, b, Xf.take(b, axis=0) - kb.take(bad, axis=0) * f)
         if not changed:
             return X[:, back], sweeps - 1
         if collider is not None:

@@ -34,10 +34,10 @@ def project_vertices(vertices: np.ndarray, camera: Camera) -> tuple[np.ndarray, 
 
     Pixels of vertices at depth 0 are inf / nan (no warning); callers drop those faces by depth.
     """
-    depth = camera.world_to_camera(vertices)[:, 2]
+    Xc = camera.world_to_camera(vertices)
     with np.errstate(divide="ignore", invalid="ignore"):
-        uv = camera.project(vertices, distort=True)
-    return uv, depth
+        uv = camera.camera_to_pixels(Xc, distort=True)
+    return uv, Xc[:, 2]
 
 
 def faces_in_front(faces: np.ndarray, depth: np.ndarray, near: float) -> np.ndarray:

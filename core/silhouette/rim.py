@@ -40,11 +40,14 @@ class RimPoints:
 
 def front_facing(vertices: np.ndarray, faces: np.ndarray, center: np.ndarray) -> np.ndarray:
     """(M,) bool: the face normal (counter-clockwise winding, right hand) points towards ``center`` (3,)."""
-    a = vertices[faces[:, 0]]
-    e1, e2, d = vertices[faces[:, 1]] - a, vertices[faces[:, 2]] - a, center - a
-    # (e1 x e2) . d by components: a third of np.cross's time on (M, 3) arrays
-    return ((e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]) * d[:, 0] + (e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]) * d[:, 1]
-            + (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) * d[:, 2]) > 0
+    # (e1 x e2) . d by components on contiguous coordinate arrays: a fraction of np.cross's time on (M, 3) rows
+    x, y, z = (np.ascontiguousarray(c) for c in np.asarray(vertices, dtype=np.float64).T)
+    i0, i1, i2 = (np.ascontiguousarray(c) for c in np.asarray(faces).T)
+    ax, ay, az = x.take(i0), y.take(i0), z.take(i0)
+    e1x, e1y, e1z = x.take(i1) - ax, y.take(i1) - ay, z.take(i1) - az
+    e2x, e2y, e2z = x.take(i2) - ax, y.take(i2) - ay, z.take(i2) - az
+    dx, dy, dz = center[0] - ax, center[1] - ay, center[2] - az
+    return ((e1y * e2z - e1z * e2y) * dx + (e1z * e2x - e1x * e2z) * dy + (e1x * e2y - e1y * e2x) * dz) > 0
 
 
 def contour_generator_edges(topology: EdgeTopology, front: np.ndarray, kept: np.ndarray) -> np.ndarray:
