@@ -38,17 +38,21 @@ def _column_order(C: int) -> np.ndarray:
 
 
 def _edge_groups(R: int, C: int) -> list[tuple[tuple, tuple, str, tuple]]:
-    """Colour groups of grid edges as slice pairs into (R, C, ...) arrays in :func:`_column_order`;
-    no particle is in two edges of a group.  Each item: (index of end a, index of end b, 'h' or
+    """Colour groups of grid edges as index pairs (slices, and one index array) into (R, C, ...) arrays in
+    :func:`_column_order`; no particle is in two edges of a group.  Each item: (index of end a, index of end b, 'h' or
     'v', index of the rest length in the same order)."""
     full = slice(None)
     n_even, n_odd = (C + 1) // 2, C // 2
     wrap = int(np.argsort(_column_order(C))[C - 1])  # where column C-1 is stored
-    return [
-        # ring edges (2m, 2m+1) and (2m+1, 2m+2); the wrap-around edge (C-1, 0) on its own
-        ((full, slice(0, n_odd)), (full, slice(n_even, n_even + n_odd)), "h", (full, slice(0, n_odd))),
-        ((full, slice(n_even, 2 * n_even - 1)), (full, slice(1, n_even)), "h", (full, slice(n_even, 2 * n_even - 1))),
-        ((full, slice(wrap, wrap + 1)), (full, slice(0, 1)), "h", (full, slice(wrap, wrap + 1))),
+    rings = [((full, slice(0, n_odd)), (full, slice(n_even, n_even + n_odd)), "h", (full, slice(0, n_odd)))]
+    if C % 2 == 0:  # the wrap-around edge (C-1, 0) shares no particle with the edges (2m+1, 2m+2)
+        odd = slice(n_even, 2 * n_even)
+        rings.append(((full, odd), (full, np.r_[1:n_even, 0]), "h", (full, odd)))
+    else:  # column C-1 is even and ends an edge (2m+1, 2m+2): the wrap-around edge on its own
+        rings += [((full, slice(n_even, 2 * n_even - 1)), (full, slice(1, n_even)), "h",
+                   (full, slice(n_even, 2 * n_even - 1))),
+                  ((full, slice(wrap, wrap + 1)), (full, slice(0, 1)), "h", (full, slice(wrap, wrap + 1)))]
+    return rings + [
         ((slice(0, R - 1, 2),), (slice(1, R, 2),), "v", (slice(0, R - 1, 2),)),
         ((slice(1, R - 1, 2),), (slice(2, R, 2),), "v", (slice(1, R - 1, 2),)),
     ]
