@@ -136,9 +136,17 @@ class Skin:
         return Xk, jn, w
 
     def pose_points(self, fk: ChainPose, indices: ArrayLike | None = None) -> np.ndarray:
-        """(M, 3) posed world positions (metres) of the given vertices (all by default)."""
-        Xk, _, w = self._per_influence(fk, self._indices(indices))
-        return np.einsum("mk,mka->ma", w, Xk)
+        """(M, 3) posed world positions (metres) of the given vertices (all by default).
+
+        Linear blend skinning by blended transforms, ``(sum_k w_k G_k) X0``: the same points as blending the
+        per-joint transformed points (:meth:`jacobian`) to rounding, in about half the time."""
+        if indices is None:
+            jn, w, X0 = self.influence_joints, self.influence_weights, self.rest_vertices
+        else:
+            idx = self._indices(indices)
+            jn, w, X0 = self.influence_joints[idx], self.influence_weights[idx], self.rest_vertices[idx]
+        B = np.einsum("mk,mkij->mij", w, fk.joint_transforms[:, :3, :][jn])  # (M, 3, 4) blended transforms
+        return np.einsum("mij,mj->mi", B[:, :, :3], X0) + B[:, :, 3]
 
     def jacobian(self, fk: ChainPose, indices: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Posed points and their Jacobian w.r.t. the pose increment.

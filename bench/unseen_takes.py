@@ -1,0 +1,56 @@
+"""Generate two takes of bodies, skirts and motions that no test or tuning run uses (for re-measuring the
+must-show figures on unseen data), then track them with ``bench_tracker.py --takes``.
+
+    .venv/bin/python bench/unseen_takes.py [--cache ~/.cache/drapecap-bench] [--frames 240]
+
+tall: 1.84 m, long legs, a long wide skirt (16 x 40 mesh), CMU 131_03 (real mocap); short: 1.57 m, a short
+skirt (12 x 56 mesh), Xia "strutting" (real mocap). Four cameras on a ring, 640x480, lens distortion. The BVH
+files are read from ../shared/data/mocap beside the checkout (not copied into the project).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+MOCAP = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "mocap"
+
+
+def unseen_settings(frames: int) -> dict:
+    """Take name -> TakeSettings of the two unseen takes."""
+    from drapecap.sample_scenes.anthropometry import Anthropometry, SkirtSpec
+    from drapecap.sample_scenes.generate import TakeSettings
+
+    tall = Anthropometry(height=1.84, hip_width=0.36, thigh_length=0.47, shank_length=0.48, ankle_height=0.085,
+                         foot_length=0.27, waist_girth=0.80, hip_girth=1.04, thigh_girth=0.60, knee_girth=0.40,
+                         calf_girth=0.38, ankle_girth=0.24)
+    short = Anthropometry(height=1.57, hip_width=0.32, thigh_length=0.38, shank_length=0.37, ankle_height=0.07,
+                          foot_length=0.23, waist_girth=0.68, hip_girth=0.93, thigh_girth=0.52, knee_girth=0.35,
+                          calf_girth=0.33, ankle_girth=0.21)
+    return {
+        f"unseen_tall_131_03_{frames}f": TakeSettings(
+            motion=f"bvh:{MOCAP / 'cmu_131_03.bvh'}", frames=frames, distortion=True, body=tall,
+            skirt_spec=SkirtSpec(waist_circumference=0.84, hem_circumference=1.85, length=0.62, rings=16, columns=40)),
+        f"unseen_short_strutting_{frames}f": TakeSettings(
+            motion=f"bvh:{MOCAP / 'xia_strutting_01_000.bvh'}", frames=frames, distortion=True, body=short,
+            skirt_spec=SkirtSpec(waist_circumference=0.72, hem_circumference=1.30, length=0.45, rings=12, columns=56)),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cache", type=Path, default=Path.home() / ".cache" / "drapecap-bench")
+    ap.add_argument("--frames", type=int, default=240)
+    args = ap.parse_args()
+    from drapecap.sample_scenes.generate import generate_take
+
+    for name, settings in unseen_settings(args.frames).items():
+        path = args.cache / name
+        if not (path / "take.toml").is_file():
+            print(f"generating {path} ...", flush=True)
+            generate_take(path, settings, overwrite=True, progress=lambda m: None)
+        print(path)
+
+
+if __name__ == "__main__":
+    main()
