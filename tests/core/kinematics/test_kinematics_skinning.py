@@ -47,6 +47,15 @@ class TestSkin:
         expected = 0.75 * (G_t[:3, :3] @ V[0] + G_t[:3, 3]) + 0.25 * (G_p[:3, :3] @ V[0] + G_p[:3, 3])
         np.testing.assert_allclose(skin.pose_points(fk)[0], expected, atol=1e-15)
 
+    def test_blended_transforms_equal_blended_points(self, body):
+        """pose_points blends the transforms, jacobian the transformed points: the same points to rounding."""
+        chain, skin = body
+        fk = chain.forward(random_pose(chain, np.random.default_rng(3)))
+        X, _ = skin.jacobian(fk)
+        np.testing.assert_allclose(skin.pose_points(fk), X, rtol=0, atol=1e-14)
+        idx = np.array([5, 0, 17, 5])
+        np.testing.assert_allclose(skin.pose_points(fk, idx), X[idx], rtol=0, atol=1e-14)
+
     def test_sparse_weights_equal_dense(self, body):
         chain, skin = body
         W = np.zeros((skin.n_vertices, chain.n_joints))

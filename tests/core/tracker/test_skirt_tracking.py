@@ -78,6 +78,16 @@ class TestSkirtModelDrape:
         assert b is not a and b.skirt.result.iterations <= a.skirt.result.iterations
 
 
+    def test_collision_body_kept_for_the_same_body(self):
+        model = skirted(capsule_model())
+        fk, V = model.posed(walk_poses(model, 1)[0])
+        body = model.skirt.collision_body(V)
+        assert model.skirt.collision_body(V.copy()) is body  # the wind trials of one pose
+        moved = V.copy()
+        moved[0, 2] += 0.01
+        other = model.skirt.collision_body(moved)
+        assert other is not body and np.array_equal(other.V, moved)
+
     def test_masks_of_wind_trials_on_one_pose(self):
         # the body's part of the mask is kept per pose: a wind trial re-drapes only the skirt
         model = skirted(capsule_model())
