@@ -85,7 +85,10 @@ class TrackerSettings:
             tilts by up to 25 deg, 3.61 with it and 4.12 without; docs/BENCHMARKS.md, session 6).
             ``tilt_refit``: refit the pose from a better tilt (2.10 on those frames, but knee 1.06 vs 0.70 and
             slower, so off). ``tilt_search_alternations``: the search runs in the last this many of a frame's
-            ``outer_iterations`` alternations (each search is about 0.25 s a frame).
+            ``outer_iterations`` alternations (each search is about 0.25 s a frame); 1 since session 11: with the
+            covered body vertices at half weight the fit no longer tilts the pelvis, and over the four 240-frame
+            skirt takes one search gives knee 0.94 / hip at most 2.06 deg against 1.00 / 2.10 with two
+            (docs/BENCHMARKS.md, session 11).
         transient_filter: keep each frame's segmentations within a few pixels of the previous frame's plate
             differences, so that what shows for one frame only (an occluder, a glitch, the paper's random
             boxes) is cut (with background plates); ``transient_radius``: how far the subject may move between
@@ -140,7 +143,7 @@ class TrackerSettings:
     tilt_search_deg: float = 8.0
     tilt_search_rounds: int = 3
     tilt_refit: bool = False
-    tilt_search_alternations: int = 2
+    tilt_search_alternations: int = 1
     tilt_prior_weight: float = 0.0
     transient_filter: bool = False
     transient_radius: float = 0.04
