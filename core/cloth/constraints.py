@@ -113,8 +113,8 @@ def _check_weights(weights: np.ndarray, shape: tuple[int, int], label: str) -> n
 def _weighted_groups(R: int, C: int, w: np.ndarray, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
                      max_stretch: float, target: float, relaxation: float) -> list[tuple]:
     """Per colour group (all arrays in :func:`_column_order`): end indices, squared threshold
-    (inf where neither end moves), relaxation x target length, 1 / rest, and the two ends'
-    shares of a correction."""
+    (inf where neither end moves), then flattened over the group's edges: relaxation x target length,
+    1 / rest, the two ends' shares of a correction ((n, 1)) and the two ends' rows in the (R C, 3) grid."""
     groups = []
     rows = np.arange(R * C).reshape(R, C)
     for ia, ib, kind, ir in _edge_groups(R, C):
