@@ -27,19 +27,25 @@ STEADY_AFTER = 5
 
 def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool, cache: Path, noise: str | None,
              distortion: bool) -> list[Path]:
-    from drapecap.sample_scenes.generate import TakeSettings, generate_take
+    from drapecap.sample_scenes.generate import TakeSettings
 
     out = []
     for motion in motions:
         name = f"{motion.replace(':', '_').replace('/', '_')}_{frames}f_{size[0]}x{size[1]}" \
                f"{'_skirt' if skirt else '_noskirt'}{'_' + noise if noise else ''}{'_dist' if distortion else ''}"
-        path = cache / name
-        if not (path / "take.toml").is_file():
-            print(f"generating {path} ...", flush=True)
-            generate_take(path, TakeSettings(motion=motion, frames=frames, size=size, skirt=skirt, noise=noise,
-                                             distortion=distortion), overwrite=True, progress=lambda m: None)
-        out.append(path)
+        out.append(cached_take(cache / name, TakeSettings(motion=motion, frames=frames, size=size, skirt=skirt,
+                                                          noise=noise, distortion=distortion)))
     return out
+
+
+def cached_take(path: Path, settings) -> Path:
+    """``path``, the take generated there with ``settings`` (a TakeSettings) unless it already holds one."""
+    from drapecap.sample_scenes.generate import generate_take
+
+    if not (path / "take.toml").is_file():
+        print(f"generating {path} ...", flush=True)
+        generate_take(path, settings, overwrite=True, progress=lambda m: None)
+    return path
 
 
 def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, keep_angles: bool = False,

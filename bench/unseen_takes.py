@@ -42,14 +42,10 @@ def main() -> None:
     ap.add_argument("--cache", type=Path, default=Path.home() / ".cache" / "drapecap-bench")
     ap.add_argument("--frames", type=int, default=240)
     args = ap.parse_args()
-    from drapecap.sample_scenes.generate import generate_take
+    from bench_tracker import cached_take  # beside this file
 
     for name, settings in unseen_settings(args.frames).items():
-        path = args.cache / name
-        if not (path / "take.toml").is_file():
-            print(f"generating {path} ...", flush=True)
-            generate_take(path, settings, overwrite=True, progress=lambda m: None)
-        print(path)
+        print(cached_take(args.cache / name, settings))
 
 
 if __name__ == "__main__":

@@ -126,12 +126,17 @@ class Skin:
             raise KinematicsError(f"{self.name}: vertex indices must be integers in 0..{self.n_vertices - 1}")
         return indices.astype(int)
 
-    def _per_influence(self, fk: ChainPose, indices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _influences(self, indices: ArrayLike | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, K) joints, (M, K) weights and (M, 3) rest positions of the given vertices (all by default)."""
+        if indices is None:
+            return self.influence_joints, self.influence_weights, self.rest_vertices
+        idx = self._indices(indices)
+        return self.influence_joints[idx], self.influence_weights[idx], self.rest_vertices[idx]
+
+    def _per_influence(self, fk: ChainPose, indices: ArrayLike | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, K, 3) per-joint transformed points, (M, K) joints, (M, K) weights."""
-        jn = self.influence_joints[indices]
-        w = self.influence_weights[indices]
+        jn, w, X0 = self._influences(indices)
         G = fk.joint_transforms[jn]  # (M, K, 4, 4)
-        X0 = self.rest_vertices[indices]
         Xk = (G[..., :3, :3] @ X0[:, None, :, None])[..., 0] + G[..., :3, 3]
         return Xk, jn, w
 
@@ -140,11 +145,7 @@ class Skin:
 
         Linear blend skinning by blended transforms, ``(sum_k w_k G_k) X0``: the same points as blending the
         per-joint transformed points (:meth:`jacobian`) to rounding, in about half the time."""
-        if indices is None:
-            jn, w, X0 = self.influence_joints, self.influence_weights, self.rest_vertices
-        else:
-            idx = self._indices(indices)
-            jn, w, X0 = self.influence_joints[idx], self.influence_weights[idx], self.rest_vertices[idx]
+        jn, w, X0 = self._influences(indices)
         B = np.einsum("mk,mkij->mij", w, fk.joint_transforms[:, :3, :][jn])  # (M, 3, 4) blended transforms
         return np.einsum("mij,mj->mi", B[:, :, :3], X0) + B[:, :, 3]
 
@@ -155,7 +156,7 @@ class Skin:
             X (M, 3) posed points, metres; Jac (M, 3, P) with ``dX = Jac @ delta`` for a (P,)
             increment in :meth:`KinematicChain.retract`'s parametrisation (rad, m).
         """
-        Xk, jn, w = self._per_influence(fk, self._indices(indices))
+        Xk, jn, w = self._per_influence(fk, indices)
         X = np.einsum("mk,mka->ma", w, Xk)
         M, P = len(X), self.chain.layout.size
         Jac = np.zeros((M, 3, P))

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..camera import Camera
+from ..silhouette.rasterize import project_vertices
 
 # Per number of split edges: sub-triangles over the local indices a, b, c = 0, 1, 2 and the midpoints
 # m0 (edge ab), m1 (bc), m2 (ca) = 3, 4, 5, with the triangle rotated so that the split edges come first.
@@ -79,9 +80,7 @@ def refine_for_distortion(vertices: np.ndarray, triangles: np.ndarray, camera: C
         return v, tri
     for _ in range(max_levels):
         edges, edge_of = unique_edges(tri, len(v))
-        depth = camera.world_to_camera(v)[:, 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            uv = camera.project(v, distort=True)
+        uv, depth = project_vertices(v, camera)
         length = np.linalg.norm(uv[edges[:, 0]] - uv[edges[:, 1]], axis=1)
         front = (depth[edges[:, 0]] > near) & (depth[edges[:, 1]] > near)
         long_edge = front & np.isfinite(length) & (length > max_edge_px)
