@@ -188,7 +188,7 @@ def couple_rings(state: DrapeState, body: Collider, rest_vertical: np.ndarray, r
     out of the body), in place; the particles moved get their distances queried again. Returns how many moved."""
     P, _ = reconstrain(state.P, (~state.fixed).astype(np.float64), rest_vertical, rest_horizontal,
                        params.max_stretch, params.ring_coupling_sweeps, params.reconstrain_target,
-                       collider=body, margin=params.margin, distance=state.sd,
+                       collider=body, margin=params.margin, distance=_unpinned_distance(state),
                        relaxation=params.reconstrain_relaxation)
     moved = np.any(P != state.P, axis=-1)
     if moved.any():
@@ -198,6 +198,12 @@ def couple_rings(state: DrapeState, body: Collider, rest_vertical: np.ndarray, r
         state.fixed = (state.fixed & ~moved) | state.pinned  # a contact pushed off the skin hangs again
         state.layout = None  # the far ends moved: segments are re-read
     return int(np.count_nonzero(moved))
+
+
+def _unpinned_distance(state: DrapeState) -> np.ndarray:
+    """(R, C) distances for reconstraining's push-out: +inf on the pinned waistband, which stays on the pelvis
+    even where the pelvis' ring lies inside the body mesh (reconstraining pushes out only what is near the body)."""
+    return np.where(state.pinned, np.inf, state.sd)
 
 
 def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_horizontal: np.ndarray,
@@ -221,7 +227,7 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
     P, sweeps = reconstrain(state.P, free, rest_vertical, rest_horizontal, params.max_stretch,
                             params.reconstrain_iterations, params.reconstrain_target,
                             collider=body, margin=params.margin,
-                            distance=state.sd, stall_weights=slide,
+                            distance=_unpinned_distance(state), stall_weights=slide,
                             relaxation=params.reconstrain_relaxation,
                             give_up_after=params.reconstrain_give_up_after)
     slid = state.fixed & np.any(P != state.P, axis=-1)

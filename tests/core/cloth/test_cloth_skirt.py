@@ -30,6 +30,15 @@ class TestDrapeSkirt:
         np.testing.assert_array_equal(r.positions[0], skirt.place(legs.pelvis)[0])
         assert r.fixed[0].all()
 
+    def test_waistband_inside_the_body_stays_on_the_pelvis(self, skirt, legs_in_pose) -> None:
+        legs = legs_in_pose("left_leg_raised_60")
+        low = legs.pelvis.copy()
+        low[2, 3] -= 0.1  # the waistband 3 cm inside the thighs' tops
+        placed = skirt.place(low)
+        assert legs.exact_sd(placed[0]).min() < -0.02
+        r = drape_skirt(skirt, low, legs.body)
+        np.testing.assert_array_equal(r.positions[0], placed[0])
+
     def test_shapes_and_triangulation(self, skirt, posed_legs) -> None:
         _, legs = posed_legs
         r = drape_skirt(skirt, legs.pelvis, legs.body)
