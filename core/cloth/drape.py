@@ -42,8 +42,9 @@ class DrapeState:
         sd: (R, C) signed distance of each particle to the body, metres: exact where ``exact``,
             else a lower bound.
         exact: (R, C) None or mask of particles whose ``sd`` is exact (None = all).
-        iterations: draping iterations performed that moved something.
+        iterations: draping iterations performed that moved something (the most any segment has done).
         layout: cache of (fixed mask, Segments) kept by :func:`current_segments`.
+        steps: None or (2 C,) iterations each segment id has moved in (see :func:`kinematic_pass`).
     """
 
     P: np.ndarray
@@ -53,6 +54,8 @@ class DrapeState:
     exact: np.ndarray | None = None
     iterations: int = 0
     layout: tuple | None = field(default=None, repr=False, compare=False)
+    steps: np.ndarray | None = field(default=None, repr=False, compare=False)
+    touched_last: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.exact is None:
@@ -60,7 +63,14 @@ class DrapeState:
 
     def copy(self) -> "DrapeState":
         return DrapeState(self.P.copy(), self.fixed.copy(), self.pinned.copy(), self.sd.copy(),
-                          self.exact.copy(), self.iterations)
+                          self.exact.copy(), self.iterations,
+                          steps=None if self.steps is None else self.steps.copy())
+
+    def segment_steps(self) -> np.ndarray:
+        """(2 C,) iterations each segment id (tail c, head C + c) has moved in, kept in place."""
+        if self.steps is None:
+            self.steps = np.zeros(2 * self.fixed.shape[1], dtype=np.int64)
+        return self.steps
 
 
 def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -158,16 +168,22 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
 
 def swing_axes(seg: Segments, step: float, up: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Fig. 6 joint of every segment: (S, 3) unit axes and (S,) angles (0 for segments at rest)."""
+    axis, phi, rest = _swing(seg, up)
+    return axis, np.where(rest, 0.0, np.minimum(step, phi))
+
+
+def _swing(seg: Segments, up: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(S, 3) unit swing axes, (S,) angles from the pivot's downward vertical (radians, [0, pi]) and the
+    (S,) mask of segments at rest (hanging straight down, or unused)."""
     d = seg.far - seg.pivot
     du = d @ up
     dh = d - du[:, None] * up  # projected onto the pivot's horizontal plane
     hn = np.sqrt(np.einsum("ij,ij->i", dh, dh))
-    phi = np.arctan2(hn, -du)  # angle from the pivot's downward vertical, [0, pi]
+    phi = np.arctan2(hn, -du)
     rest = (hn < _EPS) | ~seg.valid
     # up x (dh / |dh|): the horizontal direction turned by 90 degrees about up
     axis = (dh @ _cross_matrix_t(up)) / np.where(rest, 1.0, hn)[:, None]
-    angle = np.where(rest, 0.0, np.minimum(step, phi))
-    return axis, angle
+    return axis, phi, rest
 
 
 def _cross_matrix_t(u: np.ndarray) -> np.ndarray:
@@ -194,7 +210,8 @@ def current_segments(state: DrapeState) -> Segments:
 
 
 def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -> bool:
-    """One draping iteration in place; returns False when nothing moved (all fixed or at rest)."""
+    """One draping iteration in place (every segment at once, the paper's loop); returns False when
+    nothing moved (all fixed or at rest)."""
     seg = current_segments(state)
     axis, angle = swing_axes(seg, params.step, params.up)
     if not (angle > 0).any():
@@ -202,6 +219,92 @@ def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -
     _, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
     state.fixed |= touch
     state.iterations += 1
+    state.segment_steps()[angle > 0] = state.iterations
+    return True
+
+
+_AHEAD_POINTS = 320  # candidate positions one look-ahead query may test
+_AHEAD_STEPS = 16  # iterations one look-ahead may take
+
+
+def kinematic_pass(state: DrapeState, collider: Collider, params: DrapeParams) -> bool:
+    """Draping iterations in place until the next contact: what ``kinematic_step`` repeated gives, faster.
+
+    Each column of a grid hangs from its own fixed points (unless a column has none), so its segments
+    swing on their own: a segment with no contact in its next k iterations turns about the same axis by
+    ``min(k step, angle to the vertical)``. When few particles still move, one distance query tests the
+    next iterations of every moving segment at once (:func:`_look_ahead`), each segment is carried to the
+    iteration before its first contact, and one ordinary iteration follows. Every segment keeps its own
+    iteration count (``state.steps``, at most ``params.iterations``); ``state.iterations`` is the largest.
+    The same draping as the paper's loop up to rounding (a turn by k steps at once instead of k turns).
+    Returns False when nothing moved.
+    """
+    seg = current_segments(state)
+    steps = state.segment_steps()
+    if seg.loose:  # pivots of loose columns depend on the whole grid: the iterations stay in step
+        return state.iterations < params.iterations and kinematic_step(state, collider, params)
+    axis, phi, rest = _swing(seg, params.up)
+    live = ~rest & (steps < params.iterations)
+    if not live.any():
+        return False
+    # segments that all touched in the last iteration roll along the body: the next one touches again
+    rolling = state.touched_last is not None and bool(state.touched_last[live].all())
+    if not rolling and _look_ahead(state, seg, axis, phi, live, collider, params):
+        seg = seg.refreshed(state.P)
+        axis, phi, rest = _swing(seg, params.up)
+        live = ~rest & (steps < params.iterations)
+    angle = np.where(live, np.minimum(params.step, phi), 0.0)
+    if (angle > 0).any():
+        state.touched_last, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
+        state.fixed |= touch
+        steps[angle > 0] += 1
+    state.iterations = int(steps.max())
+    return True
+
+
+def _look_ahead(state: DrapeState, seg: Segments, axis: np.ndarray, phi: np.ndarray, live: np.ndarray,
+                collider: Collider, params: DrapeParams) -> bool:
+    """Carry every live segment through its iterations before the first that touches the body (at most
+    ``_AHEAD_STEPS``, leaving one of its budget), in place; False (nothing done) while more than half of
+    ``_AHEAD_POINTS`` particles move (the first iterations, where most segments touch at once)."""
+    flat_all, s_all, _ = seg.members()
+    sel = live.take(s_all)
+    n = int(np.count_nonzero(sel))
+    if not n or 2 * n > _AHEAD_POINTS:
+        return False
+    K = min(_AHEAD_STEPS, _AHEAD_POINTS // n)
+    ids = np.flatnonzero(live)
+    lut = np.zeros(live.shape[0], dtype=np.int64)
+    lut[ids] = np.arange(ids.size)
+    f, s = flat_all[sel], lut.take(s_all[sel])
+    theta = np.minimum(np.arange(1, K + 1) * params.step, phi.take(ids)[:, None])  # (L, K) turn after k iterations
+    Rk = _rotations(np.repeat(axis.take(ids, axis=0), K, axis=0), theta.reshape(-1)).reshape(ids.size, K, 3, 3)
+    Pf, sdf, exf = flat_views(state)
+    old = Pf.take(f, axis=0)
+    pivot = seg.pivot.take(ids, axis=0).take(s, axis=0)
+    cand = pivot[:, None, :] + np.einsum("nkij,nj->nki", Rk.take(s, axis=0), old - pivot)  # (n, K, 3)
+    # lower bounds as the iterations would chain them (each step's chord off the last distance known)
+    move = np.diff(cand, axis=1, prepend=old[:, None, :])
+    sd = sdf.take(f)[:, None] - np.cumsum(np.sqrt(np.einsum("nkj,nkj->nk", move, move)), axis=1)
+    near = sd < params.threshold
+    if near.any():
+        sd[near] = collider.signed_distance(cand[near], upper_bound=params.query_bound)
+    contact = near & (sd < params.threshold)
+    free = np.full(ids.size, K)  # iterations of each segment before its first contact
+    np.minimum.at(free, s, np.where(contact.any(axis=1), np.argmax(contact, axis=1), K))
+    rest_after = np.ceil(phi.take(ids) / params.step).astype(np.int64)  # it hangs straight down after these
+    steps = state.segment_steps()
+    k = np.minimum(np.minimum(free, rest_after), params.iterations - 1 - steps.take(ids))
+    if not (k > 0).any():
+        return False
+    kp = k.take(s)
+    go = np.flatnonzero(kp > 0)
+    last = kp.take(go) - 1
+    rows = f.take(go)
+    scatter_rows(Pf, rows, cand[go, last])
+    sdf[rows] = sd[go, last]
+    exf[rows] = near[go, last] & (sd[go, last] < params.query_bound)
+    steps[ids] += k
     return True
 
 
@@ -248,7 +351,6 @@ def drape_grid(P: np.ndarray, pinned: np.ndarray, collider: Collider,
     (stops early when every particle is fixed or at rest).  No reconstraining here."""
     params = params or DrapeParams()
     state = start_state(P, pinned, collider, params)
-    for _ in range(params.iterations):
-        if not kinematic_step(state, collider, params):
-            break
+    while kinematic_pass(state, collider, params):
+        pass
     return state

@@ -30,7 +30,7 @@ import numpy as np
 from ..kinematics.twist import exp_so3
 from .collision import Collider
 from .constraints import contacts_too_far, free_edge_stretch, reconstrain
-from .drape import DrapeState, kinematic_step
+from .drape import DrapeState, kinematic_pass, kinematic_step
 from .frame import check_transform, horizontal, invert_transform, transform_points
 from .grid import SkirtGrid
 from .params import DrapeParams
@@ -158,11 +158,15 @@ def drape_skirt(skirt: SkirtGrid, pelvis_world: np.ndarray, body: Collider,
         raise ValueError(f"{skirt.name}: waistband column {int(np.argmax(bad))} lies on the pelvis' "
                          "vertical axis; the outward direction is undefined")
     lifted = lift_columns(state, outward, body, params)
-    for _ in range(params.iterations):
-        if not kinematic_step(state, body, params):
-            break
-        if params.ring_coupling_every and state.iterations % params.ring_coupling_every == 0:
-            couple_rings(state, body, skirt.rest_vertical, skirt.rest_horizontal, params)
+    if params.ring_coupling_every:  # the couplings join the columns: the iterations stay in step
+        for _ in range(params.iterations):
+            if not kinematic_step(state, body, params):
+                break
+            if state.iterations % params.ring_coupling_every == 0:
+                couple_rings(state, body, skirt.rest_vertical, skirt.rest_horizontal, params)
+    else:
+        while kinematic_pass(state, body, params):
+            pass
     t1 = time.perf_counter()
     draped_local = transform_points(invert_transform(T), state.P)
     stopped = 0

@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from drapecap.core.cloth import drape
 from drapecap.core.cloth.collision import CollisionBody
-from drapecap.core.cloth.drape import _rotations, drape_grid, kinematic_step, start_state, swing_axes
+from drapecap.core.cloth.drape import (_rotations, drape_grid, kinematic_pass, kinematic_step, start_state,
+                                      swing_axes)
 from drapecap.core.cloth.grid import edge_lengths
 from drapecap.core.cloth.params import DrapeParams
-from drapecap.core.cloth.primitives import capped_cylinder_sd, cylinder_mesh, plane_mesh
+from drapecap.core.cloth.primitives import capped_cylinder_sd, cylinder_mesh, legs_body, plane_mesh
 from drapecap.core.cloth.segments import find_segments
 from drapecap.core.kinematics.twist import exp_so3
 
@@ -146,6 +148,74 @@ class TestRotations:
         angle = rng.uniform(-np.pi, np.pi, 50)
         angle[:3] = [0.0, 1e-9, np.deg2rad(2.0)]
         np.testing.assert_allclose(_rotations(axis, angle), exp_so3(axis * angle[:, None]), atol=1e-14)
+
+
+def _paper_loop(state, collider, params):
+    """The paper's loop: ``params.iterations`` iterations of every segment at once."""
+    for _ in range(params.iterations):
+        if not kinematic_step(state, collider, params):
+            break
+    return state
+
+
+class TestKinematicPass:
+    """kinematic_pass: the iterations before each segment's next contact at once (look-ahead)."""
+
+    @staticmethod
+    def _cone(body, flare: float):
+        """20 x 48 cone pinned at ring 0 around the legs (radius 0.21 m at z 0.9 to ``flare`` at z 0.35)."""
+        ring = np.linspace(0.0, 2 * np.pi, 48, endpoint=False)
+        radius = np.linspace(0.21, flare, 20)[:, None]
+        z = np.linspace(0.9, 0.35, 20)[:, None] + 0.0 * ring
+        P = np.stack([radius * np.cos(ring), radius * np.sin(ring), z], axis=-1)
+        pinned = np.zeros((20, 48), bool)
+        pinned[0] = True
+        return start_state(P, pinned, body, DrapeParams())
+
+    @pytest.mark.parametrize("ahead", ["default", "always"])
+    @pytest.mark.parametrize("pose, flare", [({"hip_flexion_deg": (60.0, 0.0)}, 0.6),
+                                             ({"hip_flexion_deg": (35.0, -10.0)}, 0.8),
+                                             ({"hip_abduction_deg": (20.0, 20.0)}, 0.8)])
+    def test_same_draping_as_the_paper_loop(self, pose, flare, ahead, monkeypatch) -> None:
+        # columns swing in and roll along the raised / spread thighs for 18-27 iterations
+        if ahead == "always":  # look ahead from the first iteration on, 16 iterations at a time
+            monkeypatch.setattr(drape, "_AHEAD_POINTS", 10**6)
+        V, F, _, _ = legs_body(**pose)
+        body = CollisionBody.build(V, F)
+        params = DrapeParams()
+        paper = _paper_loop(self._cone(body, flare), body, params)
+        fast = self._cone(body, flare)
+        passes = 0
+        while kinematic_pass(fast, body, params):
+            passes += 1
+        assert paper.iterations >= 18
+        np.testing.assert_array_equal(fast.fixed, paper.fixed)
+        assert fast.iterations == paper.iterations
+        np.testing.assert_allclose(fast.P, paper.P, atol=1e-12)
+        assert passes <= paper.iterations
+        if ahead == "always":
+            assert passes < 0.8 * paper.iterations
+
+    def test_each_segment_stops_at_the_iteration_budget(self) -> None:
+        class Far:
+            def signed_distance(self, points, upper_bound=None):
+                return np.full(len(points), 1.0)
+
+        # a horizontal chain swinging freely: 45 iterations to hang, cut at 10 like the paper's loop
+        P = np.zeros((5, 1, 3))
+        P[:, 0, 0] = np.arange(5) * 0.1
+        fixed = np.zeros((5, 1), bool)
+        fixed[0] = True
+        params = DrapeParams(iterations=10)
+        paper = _paper_loop(start_state(P, fixed, Far(), params), Far(), params)
+        fast = start_state(P, fixed, Far(), params)
+        while kinematic_pass(fast, Far(), params):
+            pass
+        assert fast.iterations == paper.iterations == 10
+        np.testing.assert_allclose(fast.P, paper.P, atol=1e-12)
+        ang = np.arctan2(-fast.P[-1, 0, 2], fast.P[-1, 0, 0])
+        assert ang == pytest.approx(np.deg2rad(20.0))
+        assert not kinematic_pass(fast, Far(), params)
 
 
 class TestLowering:
