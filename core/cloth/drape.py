@@ -45,6 +45,7 @@ class DrapeState:
         iterations: draping iterations performed that moved something (the most any segment has done).
         layout: cache of (fixed mask, Segments) kept by :func:`current_segments`.
         steps: None or (2 C,) iterations each segment id has moved in (see :func:`kinematic_pass`).
+        touched_last: None or (2 C,) segments that touched the body in :func:`kinematic_pass`'s last iteration.
     """
 
     P: np.ndarray
