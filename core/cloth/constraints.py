@@ -158,7 +158,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 stall: int = 5, distance: np.ndarray | None = None,
                 max_move: float | None = None,
                 stall_weights: np.ndarray | None = None, relaxation: float = 1.0,
-                give_up_after: int = 0) -> tuple[np.ndarray, int]:
+                give_up_after: int = 0, momentum: float = 0.0,
+                momentum_above: float = np.inf) -> tuple[np.ndarray, int]:
     """Pull stretched free edges of a (R, C, 3) grid back to rest length.
 
     Args:
@@ -183,13 +184,18 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         stall_weights: optional (R, C) weights that replace ``weights`` once the worst edge or
             the summed excess has not shrunk by 1 % over ``stall`` sweeps, or after half of
             ``max_iterations`` (the sweeps then go on within the same budget); e.g. contacts
-            allowed to slide.
+            allowed to slide. Equal to ``weights``: ignored.
         relaxation: over-relaxation factor of each projection, in (0, 2) (1 = plain
             projection onto ``target``; above 1 an edge is pulled a little shorter, which
             compression allows, and the sweeps converge faster).
         give_up_after: from this many sweeps on (0 = never), stop once the worst edge, shrinking at its
             rate over the last ``stall`` sweeps, would still exceed ``max_stretch`` by half again at the end of
             the budget (:func:`_out_of_reach`; contacts too far apart: the remaining sweeps change little).
+        momentum: heavy-ball acceleration in [0, 1): while the sweep's worst edge is longer than
+            ``momentum_above`` times its rest length, the movable particles also move by this fraction of their
+            motion in the previous sweep (before the collider's limit and push-out, which bound the sum). Far
+            from the threshold the projections then reach farther along the grid per sweep; near it (where
+            the extra motion would overshoot) the sweeps are plain.
     Returns:
         new (R, C, 3) positions and the number of sweeps done.
     """
@@ -210,8 +216,12 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         raise ValueError(f"reconstrain: relaxation {relaxation} must lie in (0, 2)")
     if max_move is None:
         max_move = _PUSH_BOUND - margin
+    if not 0 <= momentum < 1:
+        raise ValueError(f"reconstrain: momentum {momentum} must lie in [0, 1)")
     groups = _weighted_groups(R, C, w, rest_vertical, rest_horizontal, max_stretch, target, relaxation)
-    idle_switch = w_stall is not None and np.array_equal(w_stall, w)  # the stall weights change nothing
+    if w_stall is not None and np.array_equal(w_stall, w):  # the stall weights change nothing: no switch
+        w_stall = None
+    movable = (w > 0)[..., None]
     lower = np.full((R, C), -np.inf) if distance is None else np.ascontiguousarray(
         np.asarray(distance, dtype=np.float64)[:, order])
     back = np.argsort(order)
@@ -220,11 +230,11 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     sweeps = 0
     history: list[float] = []  # summed excess stretch per sweep
     worsts: list[float] = []  # largest stretch ratio per sweep
+    X_last = None  # positions at the start of the previous sweep (momentum)
     for sweeps in range(1, max_iterations + 1):
         changed = False
         excess = worst = 0.0
-        if collider is not None:
-            X0 = X.copy()
+        X0 = X.copy()
         for ia, ib, limit2, goal, inv_rest, ka, kb, ra, rb in groups:
             d = X[ib] - X[ia]
             L2 = np.einsum("...k,...k->...", d, d)
@@ -242,6 +252,9 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             scatter_rows(Xf, b, Xf.take(b, axis=0) - kb.take(bad, axis=0) * f)
         if not changed:
             return X[:, back], sweeps - 1
+        if momentum and X_last is not None and worst > momentum_above:
+            X += momentum * ((X0 - X_last) * movable)
+        X_last = X0
         if collider is not None:
             D = X - X0
             n = np.sqrt(np.einsum("...k,...k->...", D, D))
@@ -271,10 +284,11 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             # switch to the stall weights
             groups = _weighted_groups(R, C, w_stall, rest_vertical, rest_horizontal, max_stretch, target,
                                       relaxation)
+            movable = (w_stall > 0)[..., None]
             w_stall, history, worsts = None, [], []
         elif _stalled(history, stall):
             break  # stalled: the remaining constraints are infeasible (or nearly so)
-        elif 0 < give_up_after <= sweeps and (w_stall is None or idle_switch) and _out_of_reach(
+        elif 0 < give_up_after <= sweeps and w_stall is None and _out_of_reach(
                 worsts, stall, max_stretch, max_iterations - sweeps):
             break
     return X[:, back], sweeps

@@ -46,13 +46,20 @@ class DrapeParams:
             around both thighs in a deep knee bend) the 30 sweeps ended at stretch 4.0 and cost 21 of the
             draping's 28 ms; given up from sweep 10 they stop at 11.7 on average (stretch 4.5, the draping
             17 ms); drapings that meet the threshold are not affected (docs/BENCHMARKS.md, session 10).
+        reconstrain_momentum, reconstrain_momentum_above: not in the paper: while the worst free edge is longer
+            than ``reconstrain_momentum_above`` times its rest length, each reconstraining sweep also moves the
+            movable particles by this fraction of their previous sweep's motion (heavy-ball acceleration,
+            core.cloth.constraints.reconstrain; 0 = plain sweeps). On the benchmark's legs apart the sweeps meet
+            the threshold in 12 instead of 20, the raised leg ends at stretch 2.5 after 16 sweeps instead of 3.1
+            after 22 (with 30 sweeps at most before), and the deep knee bend's recorded drapings come 3 mm closer
+            to the physical skirt in fewer sweeps (docs/BENCHMARKS.md, session 12).
     """
 
     threshold: float = 0.01
     step_deg: float = 2.0
     iterations: int = 50
     max_stretch: float = 1.1
-    reconstrain_iterations: int = 30
+    reconstrain_iterations: int = 20  # 30 until session 12 (see reconstrain_momentum)
     reconstrain_target: float | None = None
     margin: float = 0.002
     lift_step_deg: float = 5.0
@@ -64,6 +71,8 @@ class DrapeParams:
     ring_coupling_every: int = 0
     ring_coupling_sweeps: int = 3
     reconstrain_give_up_after: int = 10
+    reconstrain_momentum: float = 0.5
+    reconstrain_momentum_above: float = 2.0
 
     def __post_init__(self) -> None:
         for label in ("threshold", "step_deg", "max_stretch", "lift_step_deg", "query_bound"):
@@ -78,6 +87,11 @@ class DrapeParams:
         if not 0 < self.reconstrain_relaxation < 2:
             raise ValueError("DrapeParams: reconstrain_relaxation must be in (0, 2), got "
                              f"{self.reconstrain_relaxation}")
+        if not 0 <= self.reconstrain_momentum < 1:
+            raise ValueError(f"DrapeParams: reconstrain_momentum must be in [0, 1), got {self.reconstrain_momentum}")
+        if not self.reconstrain_momentum_above >= 1:
+            raise ValueError("DrapeParams: reconstrain_momentum_above must be >= 1 (a stretch ratio), got "
+                             f"{self.reconstrain_momentum_above}")
         if not 0 <= self.contact_slide <= 1:
             raise ValueError(f"DrapeParams: contact_slide must be in [0, 1], got {self.contact_slide}")
         if not 0 <= self.margin < self.threshold:

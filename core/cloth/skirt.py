@@ -233,7 +233,8 @@ def settle(state: DrapeState, body: Collider, rest_vertical: np.ndarray, rest_ho
                             collider=body, margin=params.margin,
                             distance=_unpinned_distance(state), stall_weights=slide,
                             relaxation=params.reconstrain_relaxation,
-                            give_up_after=params.reconstrain_give_up_after)
+                            give_up_after=params.reconstrain_give_up_after,
+                            momentum=params.reconstrain_momentum, momentum_above=params.reconstrain_momentum_above)
     slid = state.fixed & np.any(P != state.P, axis=-1)
     movable = ~state.pinned
     # bounded: reconstraining kept every particle out of the body or within its reach

@@ -60,6 +60,45 @@ class TestReconstrain:
         assert 0 < relaxed < plain < 200
         assert free_edge_stretch(Q, fixed, g.rest_vertical, g.rest_horizontal) <= MAX_STRETCH + 1e-12
 
+    def test_momentum_needs_fewer_sweeps_far_from_the_threshold(self) -> None:
+        # a skirt whose hem ring is pulled 3x apart: plain sweeps carry the correction one edge a sweep
+        g = skirt_from_measures(0.8, 1.4, 0.6, 12, 24)
+        fixed = np.zeros((12, 24), bool)
+        fixed[0] = True
+        P = g.local.copy()
+        P[6:] *= [3.0, 3.0, 1.0]
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        assert free_edge_stretch(P, fixed, rv, rh) > 2.5
+        plain, n_plain = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 300, relaxation=1.5)
+        fast, n_fast = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 300, relaxation=1.5, momentum=0.5,
+                                   momentum_above=2.0)
+        assert n_fast < 0.8 * n_plain < 240
+        for Q in (plain, fast):
+            assert free_edge_stretch(Q, fixed, rv, rh) <= MAX_STRETCH + 1e-12
+            np.testing.assert_array_equal(Q[fixed], P[fixed])  # momentum moves only movable particles
+        # below momentum_above (here: never reached) the sweeps are the plain ones, bit for bit
+        same, n_same = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 300, relaxation=1.5, momentum=0.5,
+                                   momentum_above=100.0)
+        assert n_same == n_plain
+        np.testing.assert_array_equal(same, plain)
+        with pytest.raises(ValueError, match="momentum"):
+            reconstrain(P, ~fixed, rv, rh, momentum=1.0)
+
+    def test_stall_weights_equal_to_the_weights_change_nothing(self) -> None:
+        # (the draping's case of contacts sliding from the first sweep): no switch, and no reset of the stall
+        # history that let infeasible sweeps run on (two held contacts 3.5x their chain apart: 6 sweeps, not 22)
+        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
+        fixed = np.zeros((6, 12), bool)
+        fixed[0] = True
+        fixed[3, [2, 4]] = True
+        P = g.local.copy()
+        P[3, 4] += 2.5 * (P[3, 4] - P[3, 3])
+        rv, rh = g.rest_vertical, g.rest_horizontal
+        alone = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 40)
+        same = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 40, stall_weights=(~fixed).astype(float))
+        assert alone[1] == same[1] < 10
+        np.testing.assert_array_equal(alone[0], same[0])
+
     def test_stall_weights_let_contacts_slide(self) -> None:
         g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
         fixed = np.zeros((6, 12), bool)

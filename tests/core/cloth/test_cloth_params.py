@@ -22,7 +22,10 @@ class TestDrapeParams:
                                                ({"reconstrain_relaxation": 2.0}, "reconstrain_relaxation"),
                                                ({"reconstrain_relaxation": 0.0}, "reconstrain_relaxation"),
                                                ({"contact_slide": 1.5}, "contact_slide"),
-                                               ({"contact_slide": -0.1}, "contact_slide")])
+                                               ({"contact_slide": -0.1}, "contact_slide"),
+                                               ({"reconstrain_momentum": 1.0}, "reconstrain_momentum"),
+                                               ({"reconstrain_momentum": -0.1}, "reconstrain_momentum"),
+                                               ({"reconstrain_momentum_above": 0.5}, "reconstrain_momentum_above")])
     def test_rejects(self, kwargs, field) -> None:
         with pytest.raises(ValueError, match=field):
             DrapeParams(**kwargs)
