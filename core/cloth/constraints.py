@@ -234,7 +234,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
     for sweeps in range(1, max_iterations + 1):
         changed = False
         excess = worst = 0.0
-        X0 = X.copy()
+        X0 = X.copy() if collider is not None or momentum else None  # positions at the sweep's start
         for ia, ib, limit2, goal, inv_rest, ka, kb, ra, rb in groups:
             d = X[ib] - X[ia]
             L2 = np.einsum("...k,...k->...", d, d)

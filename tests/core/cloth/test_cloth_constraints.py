@@ -24,6 +24,18 @@ def _stretched(seed: int = 0, columns: int = 24):
     return g, fixed, P
 
 
+def _two_contacts(pull: float):
+    """A 6 x 12 skirt pinned at ring 0 with two contacts in ring 3 (columns 2 and 4), one free particle between
+    them, the second contact moved ``pull`` times its rest distance away: fixed mask, positions, rest lengths."""
+    g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
+    fixed = np.zeros((6, 12), bool)
+    fixed[0] = True
+    fixed[3, [2, 4]] = True
+    P = g.local.copy()
+    P[3, 4] += pull * (P[3, 4] - P[3, 3])
+    return fixed, P, g.rest_vertical, g.rest_horizontal
+
+
 class TestReconstrain:
     @pytest.mark.parametrize("columns", [24, 25])  # even and odd rings (wrap-around edge)
     def test_no_free_edge_beyond_threshold(self, columns) -> None:
@@ -87,26 +99,14 @@ class TestReconstrain:
     def test_stall_weights_equal_to_the_weights_change_nothing(self) -> None:
         # (the draping's case of contacts sliding from the first sweep): no switch, and no reset of the stall
         # history that let infeasible sweeps run on (two held contacts 3.5x their chain apart: 6 sweeps, not 22)
-        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
-        fixed = np.zeros((6, 12), bool)
-        fixed[0] = True
-        fixed[3, [2, 4]] = True
-        P = g.local.copy()
-        P[3, 4] += 2.5 * (P[3, 4] - P[3, 3])
-        rv, rh = g.rest_vertical, g.rest_horizontal
+        fixed, P, rv, rh = _two_contacts(2.5)
         alone = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 40)
         same = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 40, stall_weights=(~fixed).astype(float))
         assert alone[1] == same[1] < 10
         np.testing.assert_array_equal(alone[0], same[0])
 
     def test_stall_weights_let_contacts_slide(self) -> None:
-        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
-        fixed = np.zeros((6, 12), bool)
-        fixed[0] = True
-        fixed[3, [2, 4]] = True  # two contacts with one free particle between them ...
-        P = g.local.copy()
-        P[3, 4] += 0.8 * (P[3, 4] - P[3, 3])  # ... pulled 1.8 x its rest distance apart
-        rv, rh = g.rest_vertical, g.rest_horizontal
+        fixed, P, rv, rh = _two_contacts(0.8)  # one free particle pulled 1.8 x its rest distance apart
         assert contacts_too_far(P, fixed, rv, rh, MAX_STRETCH)
         held, _ = reconstrain(P, ~fixed, rv, rh, MAX_STRETCH, 200)
         assert free_edge_stretch(held, fixed, rv, rh) > 1.3  # the free particle alone cannot bridge it
@@ -121,13 +121,7 @@ class TestReconstrain:
     def test_giving_up_when_out_of_reach(self) -> None:
         # two contacts 3.5 x their chain's rest length apart, sliding slowly (weight 0.006): the full budget
         # ends far above the threshold anyway (2.14), so the rule stops early
-        g = skirt_from_measures(0.8, 1.4, 0.6, 6, 12)
-        fixed = np.zeros((6, 12), bool)
-        fixed[0] = True
-        fixed[3, [2, 4]] = True
-        P = g.local.copy()
-        P[3, 4] += 2.5 * (P[3, 4] - P[3, 3])
-        rv, rh = g.rest_vertical, g.rest_horizontal
+        fixed, P, rv, rh = _two_contacts(2.5)
         slow = np.where(fixed, 0.006, 1.0)
         slow[0] = 0.0
         full, n_full = reconstrain(P, slow, rv, rh, MAX_STRETCH, 60)

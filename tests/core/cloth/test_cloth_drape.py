@@ -25,6 +25,13 @@ def tilted_plane() -> CollisionBody:
     return CollisionBody.build(V, F)
 
 
+class FarAway:
+    """A collider 1 m from every point: segments swing freely."""
+
+    def signed_distance(self, points, upper_bound=None):
+        return np.full(len(points), 1.0)
+
+
 def _flat_cloth(R: int = 15, C: int = 15, height: float = 0.6) -> np.ndarray:
     """Horizontal square cloth, rings along y (ring index increasing with y), 0.5 m side."""
     y = np.linspace(-0.25, 0.25, R)
@@ -105,35 +112,27 @@ class TestFig6Joint:
         assert angle[0] == pytest.approx(np.deg2rad(2.0))
 
     def test_one_step_lowers_by_two_degrees_rigidly(self) -> None:
-        class Far:
-            def signed_distance(self, points, upper_bound=None):
-                return np.full(len(points), 1.0)
-
         P, fixed = self._chain([1.0, 0, 0])
         params = DrapeParams()
-        state = start_state(P, fixed, Far(), params)
-        kinematic_step(state, Far(), params)
+        state = start_state(P, fixed, FarAway(), params)
+        kinematic_step(state, FarAway(), params)
         ang = np.arctan2(-state.P[1:, 0, 2], state.P[1:, 0, 0])
         np.testing.assert_allclose(ang, np.deg2rad(2.0), atol=1e-12)
         np.testing.assert_allclose(np.linalg.norm(np.diff(state.P[:, 0], axis=0), axis=1), 0.1, atol=1e-12)
 
     def test_swings_back_and_rests_below_the_pivot(self) -> None:
-        class Far:
-            def signed_distance(self, points, upper_bound=None):
-                return np.full(len(points), 1.0)
-
         # 7 degrees past the vertical on the -x side: it swings back towards +x and stops below
         a = np.deg2rad(7.0)
         P, fixed = self._chain([-np.sin(a), 0.0, -np.cos(a)])
         params = DrapeParams()
-        state = start_state(P, fixed, Far(), params)
+        state = start_state(P, fixed, FarAway(), params)
         xs = []
         for _ in range(6):
-            kinematic_step(state, Far(), params)
+            kinematic_step(state, FarAway(), params)
             xs.append(state.P[-1, 0, 0])
         assert xs[0] > P[-1, 0, 0]  # moved back towards the vertical (+x)
         np.testing.assert_allclose(state.P[:, 0, :2], 0.0, atol=1e-12)  # hanging straight down
-        assert not kinematic_step(state, Far(), params)  # at rest
+        assert not kinematic_step(state, FarAway(), params)  # at rest
 
 
 class TestRotations:
@@ -197,25 +196,21 @@ class TestKinematicPass:
             assert passes < 0.8 * paper.iterations
 
     def test_each_segment_stops_at_the_iteration_budget(self) -> None:
-        class Far:
-            def signed_distance(self, points, upper_bound=None):
-                return np.full(len(points), 1.0)
-
         # a horizontal chain swinging freely: 45 iterations to hang, cut at 10 like the paper's loop
         P = np.zeros((5, 1, 3))
         P[:, 0, 0] = np.arange(5) * 0.1
         fixed = np.zeros((5, 1), bool)
         fixed[0] = True
         params = DrapeParams(iterations=10)
-        paper = _paper_loop(start_state(P, fixed, Far(), params), Far(), params)
-        fast = start_state(P, fixed, Far(), params)
-        while kinematic_pass(fast, Far(), params):
+        paper = _paper_loop(start_state(P, fixed, FarAway(), params), FarAway(), params)
+        fast = start_state(P, fixed, FarAway(), params)
+        while kinematic_pass(fast, FarAway(), params):
             pass
         assert fast.iterations == paper.iterations == 10
         np.testing.assert_allclose(fast.P, paper.P, atol=1e-12)
         ang = np.arctan2(-fast.P[-1, 0, 2], fast.P[-1, 0, 0])
         assert ang == pytest.approx(np.deg2rad(20.0))
-        assert not kinematic_pass(fast, Far(), params)
+        assert not kinematic_pass(fast, FarAway(), params)
 
 
 class TestLowering:
