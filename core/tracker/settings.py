@@ -48,6 +48,9 @@ class TrackerSettings:
             them (removes transient occluders and clutter; core.tracker.consistent_masks).
         initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
             start poses at the two best headings.
+        initial_raised_legs_deg: (hip, knee) flexions of one leg raised, tried on either side (and with either sign
+            of the hip DoF, whose forward direction depends on the rig) as further first-frame starts (the other leg
+            straight): a take may start with a knee lifted far past the grid.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
             kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims). 0.5: over the
             four 240-frame skirt takes knee 1.50 deg on average against 1.66 with 1.0, the degraded walk 1.23
@@ -131,6 +134,7 @@ class TrackerSettings:
     hull_voxel_m: float = 0.03
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
+    initial_raised_legs_deg: tuple[tuple[float, float], ...] = ((70.0, 100.0),)
     skirt_weight: float = 0.5
     pelvis_rim_weight: float = 3.0
     skirt_waist_weight: float | None = 0.2

@@ -209,7 +209,8 @@ def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.
 
 
 def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray]:
-    """Start poses with every combination of the grid's hip flexions and knee flexions on both legs.
+    """Start poses with every combination of the grid's hip flexions and knee flexions on both legs, and each
+    of ``settings.initial_raised_legs_deg`` on either leg with either sign of the hip DoF (the other leg straight).
 
     Uses the DoF names ``thigh.<side>:0`` (hip flexion) and ``shin.<side>:0`` (knee flexion) of the
     subject chain; chains without them get ``x`` alone.
@@ -230,6 +231,12 @@ def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray
                     y = x.copy()
                     y[idx] = [hl, kl, hr, kr]
                     out.append(chain.clamp(y))
+    for hip, knee in np.deg2rad(np.reshape(settings.initial_raised_legs_deg, (-1, 2))):
+        for h in (hip, -hip):  # which sign of the DoF lifts the thigh forward depends on the rig
+            for raised in ([h, knee, 0.0, knees[0]], [0.0, knees[0], h, knee]):
+                y = x.copy()
+                y[idx] = raised
+                out.append(chain.clamp(y))
     return out
 
 

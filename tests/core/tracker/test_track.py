@@ -6,7 +6,7 @@ import numpy as np
 
 from drapecap.core.tracker.frame import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
-from drapecap.core.tracker.track import initial_pose, track
+from drapecap.core.tracker.track import initial_pose, leg_grid, track
 
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras, walk_poses
 
@@ -100,6 +100,45 @@ class TestInitialPose:
         print("initial pose: knee error", err, "root rotation error", yaw_err)
         # Capsule legs show their heading only through the small feet: measured 6.6 deg here.
         assert yaw_err < 10.0 and err.max() < 2.0
+
+
+    def test_subject_with_a_knee_lifted_high_found_without_a_start_pose(self):
+        # a take may start with a leg far past the hip / knee grid: a lifted knee (hip 75, knee 110 deg; this
+        # chain lifts the thigh forward with negative values of its DoF)
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        x = walk_poses(model, 1, start_yaw_deg=-70.0)[0]
+        lay = model.chain.layout
+        x[lay.index("thigh.R:0")], x[lay.index("shin.R:0")] = np.deg2rad(-75.0), np.deg2rad(110.0)
+        x[lay.index("thigh.L:0")], x[lay.index("shin.L:0")] = 0.0, 0.15
+        images = render(model, cams, plates, x)
+        found = next(track(model, cams, lambda f: images, [1], TrackerSettings(segment=False), plates=plates)).pose
+        knee = knee_errors_deg(model, [found], [x])
+        hip = hip_flexion_errors_deg(model, [found], [x])
+        print("lifted knee: knee errors", knee, "hip flexion errors", hip)
+        # measured: knees 0.6 / 0.3, hips 5.1 / 4.8 (the capsule pelvis pitched by 4.5 deg); without the raised-leg
+        # starts the search ended with the hips 26 / 48 deg off and the root turned by 31 deg
+        assert knee.max() < 3.0 and hip.max() < 8.0
+
+
+class TestLegGrid:
+    def test_grid_then_each_raised_leg_on_either_side(self):
+        model = capsule_model()
+        lay = model.chain.layout
+        x = model.chain.rest_pose()
+        # this chain's hip flexion DoF runs from -126 to +34 deg: +70 is clamped to its limit
+        settings = TrackerSettings(initial_hip_grid_deg=(0.0, 20.0), initial_knee_grid_deg=(5.0,),
+                                   initial_raised_legs_deg=((70.0, 100.0),))
+        starts = leg_grid(model.chain, x, settings)
+        assert len(starts) == 2 * 2 + 4
+        names = ["thigh.L:0", "shin.L:0", "thigh.R:0", "shin.R:0"]
+        got = [np.round(np.rad2deg([s[lay.index(n)] for n in names]), 4).tolist() for s in starts[-4:]]
+        assert got == [[34.3775, 100.0, 0.0, 5.0], [0.0, 5.0, 34.3775, 100.0],
+                       [-70.0, 100.0, 0.0, 5.0], [0.0, 5.0, -70.0, 100.0]]
+        no_raised = leg_grid(model.chain, x, TrackerSettings(initial_hip_grid_deg=(0.0, 20.0),
+                                                              initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=()))
+        assert len(no_raised) == 4
 
 
 class TestTrackCancel:
