@@ -50,6 +50,16 @@ def _mean_ms(f, runs: int) -> tuple[float, object]:
     return (time.perf_counter() - t) / runs * 1e3, out
 
 
+def machine_probe(ops: int = 20000) -> float:
+    """Microseconds per small numpy operation (adding a scalar to a (20, 48, 3) array, the size of a skirt grid):
+    the draping is thousands of such calls, so its time follows this figure when the machine's speed changes."""
+    a = np.zeros((20, 48, 3))
+    t = time.perf_counter()
+    for _ in range(ops):
+        a + 1.0
+    return (time.perf_counter() - t) / ops * 1e6
+
+
 def bench_draping(runs: int) -> None:
     skirt = skirt_from_measures(1.3, 1.9, 0.6, rings=20, columns=48)
     V0, F, _, _ = legs_body()
@@ -59,7 +69,7 @@ def bench_draping(runs: int) -> None:
           f"body {V0.shape[0]} vertices, {F.shape[0]} triangles, {sampler.Ws.shape[0]} surface samples")
     print(f"once per body mesh: SurfaceSampler {sampler_ms:.2f} ms\n")
     head = (f"{'pose':24s} {'wind':>14s} {'build':>6s} {'drape':>6s} {'wind':>6s} {'recon':>6s} {'b+d+r':>6s}"
-            f" {'cpu':>6s} {'cpu min':>7s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s}"
+            f" {'min':>6s} {'cpu':>6s} {'cpu min':>7s} {'iters':>5s} {'lifted':>6s} {'stretch':>14s} {'sweeps':>6s}"
             f" {'to meet':>7s} {'min sd':>7s}")
     print(head + "\n" + "-" * len(head))
     for name, pose in POSES.items():
@@ -72,11 +82,12 @@ def bench_draping(runs: int) -> None:
             start = drape_skirt(skirt, PELVIS, previous, params).draped_local if warm else None
             times = {"drape": 0.0, "wind": 0.0, "reconstrain": 0.0, "total": 0.0}
             r = drape_skirt(skirt, PELVIS, body, params, wind, start)
-            cpu = []
+            cpu, each = [], []
             for _ in range(runs):
                 c = time.process_time()
                 r = drape_skirt(skirt, PELVIS, body, params, wind, start)
                 cpu.append((time.process_time() - c) * 1e3)
+                each.append((r.times["total"] - r.times["wind"]) * 1e3)
                 for k in times:
                     times[k] += r.times[k] * 1e3 / runs
             exact = np.minimum(*(capped_cylinder_sd(r.positions[1:].reshape(-1, 3), a[0], a[1], 0.08) for a in axes))
@@ -86,11 +97,13 @@ def bench_draping(runs: int) -> None:
             label = ("none" if wind is None else "front 15") + (" warm" if warm else "")
             print(f"{name:24s} {label:>14s} {build_ms:6.2f} {times['drape']:6.2f} {times['wind']:6.2f} "
                   f"{times['reconstrain']:6.2f} {build_ms + times['total'] - times['wind']:6.2f} "
+                  f"{build_ms + min(each):6.2f} "
                   f"{np.mean(cpu):6.2f} {np.min(cpu):7.2f} {r.iterations:5d} {r.lifted_columns:6d} "
                   f"{r.stretch_before:6.2f} -> {r.max_stretch:4.2f} {r.reconstrain_sweeps:6d} {meet:>7s} "
                   f"{exact.min() * 1e3:5.1f}mm")
     print("\ntimes in ms, mean wall clock per stage; b+d+r = build + the whole drape_skirt call except the wind"
-          " stage (drape, reconstrain and the result's diagnostics: the 20 ms target); cpu, cpu min = process CPU time of the whole drape_skirt call (wind included), mean and"
+          " stage (drape, reconstrain and the result's diagnostics: the 20 ms target); min = build + the fastest of"
+          " the runs' drape_skirt calls (without the wind stage); cpu, cpu min = process CPU time of the whole drape_skirt call (wind included), mean and"
           " fastest run (less affected by other jobs); build = CollisionBody.from_sampler for the pose;"
           f" stretch = largest free edge / rest before -> after reconstraining (threshold {params.max_stretch},"
           f" {params.reconstrain_iterations} sweeps at most); to meet = sweeps needed with a budget of 300;"
@@ -165,7 +178,9 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=20)
     args = ap.parse_args()
     print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (2 cores, shared)\n")
+    print(f"machine probe: {machine_probe():.2f} us per small numpy operation (see machine_probe)\n")
     bench_draping(args.runs)
+    print(f"\nmachine probe after the draping table: {machine_probe():.2f} us per small numpy operation")
     bench_subject(args.runs)
     bench_collision(args.runs)
 
