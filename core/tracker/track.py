@@ -70,7 +70,7 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     The search runs on images downscaled to about ``settings.search_height_px`` rows: the rest pose placed at the
     silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
     the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
-    flexions; the best few are refined at full resolution.
+    flexions and one leg raised (:func:`leg_grid`); the best few are refined at full resolution.
 
     The plate differences are first made consistent (core.tracker.consistent_masks): confirmed by the next
     frames' (``later_images``, one image list per frame) and by the other views' visual hull.
