@@ -221,22 +221,17 @@ def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray
         idx = [lay.index(n) for n in names]
     except Exception:
         return [x]
-    out = []
     hips = np.deg2rad(settings.initial_hip_grid_deg)
     knees = np.deg2rad(settings.initial_knee_grid_deg)
-    for hl in hips:
-        for kl in knees:
-            for hr in hips:
-                for kr in knees:
-                    y = x.copy()
-                    y[idx] = [hl, kl, hr, kr]
-                    out.append(chain.clamp(y))
+    legs = [[hl, kl, hr, kr] for hl in hips for kl in knees for hr in hips for kr in knees]
     for hip, knee in np.deg2rad(np.reshape(settings.initial_raised_legs_deg, (-1, 2))):
         for h in (hip, -hip):  # which sign of the DoF lifts the thigh forward depends on the rig
-            for raised in ([h, knee, 0.0, knees[0]], [0.0, knees[0], h, knee]):
-                y = x.copy()
-                y[idx] = raised
-                out.append(chain.clamp(y))
+            legs += [[h, knee, 0.0, knees[0]], [0.0, knees[0], h, knee]]
+    out = []
+    for values in legs:
+        y = x.copy()
+        y[idx] = values
+        out.append(chain.clamp(y))
     return out
 
 

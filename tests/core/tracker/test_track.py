@@ -80,16 +80,22 @@ class TestTrack:
         assert first.frame == 1 and read == [1]
 
 
+def posed_scene(dofs: dict[str, float]):
+    """The capsule subject in the first walk pose with the named DoFs set (radians), seen by the ring of
+    cameras: model, cameras, plates, pose and its images."""
+    model = capsule_model()
+    cams = ring_cameras()
+    plates = backgrounds(cams)
+    x = walk_poses(model, 1, start_yaw_deg=-70.0)[0]
+    for name, value in dofs.items():
+        x[model.chain.layout.index(name)] = value
+    return model, cams, plates, x, render(model, cams, plates, x)
+
+
 class TestInitialPose:
     def test_standing_subject_found_without_a_start_pose(self):
-        model = capsule_model()
-        cams = ring_cameras()
-        plates = backgrounds(cams)
-        x = walk_poses(model, 1, start_yaw_deg=-70.0)[0]
-        lay = model.chain.layout
-        for name in ("shin.L:0", "shin.R:0"):
-            x[lay.index(name)] = 0.15  # standing, knees slightly bent
-        images = render(model, cams, plates, x)
+        # standing, knees slightly bent
+        model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
         guess = initial_pose(model, cams, images, plates, TrackerSettings(segment=False), StageTimer())
         guess_err = np.rad2deg(np.linalg.norm(model.chain.local(x, guess)[:3]))
         print("initial guess: root rotation error", guess_err)
@@ -101,18 +107,11 @@ class TestInitialPose:
         # Capsule legs show their heading only through the small feet: measured 6.6 deg here.
         assert yaw_err < 10.0 and err.max() < 2.0
 
-
     def test_subject_with_a_knee_lifted_high_found_without_a_start_pose(self):
         # a take may start with a leg far past the hip / knee grid: a lifted knee (hip 75, knee 110 deg; this
         # chain lifts the thigh forward with negative values of its DoF)
-        model = capsule_model()
-        cams = ring_cameras()
-        plates = backgrounds(cams)
-        x = walk_poses(model, 1, start_yaw_deg=-70.0)[0]
-        lay = model.chain.layout
-        x[lay.index("thigh.R:0")], x[lay.index("shin.R:0")] = np.deg2rad(-75.0), np.deg2rad(110.0)
-        x[lay.index("thigh.L:0")], x[lay.index("shin.L:0")] = 0.0, 0.15
-        images = render(model, cams, plates, x)
+        model, cams, plates, x, images = posed_scene({"thigh.R:0": np.deg2rad(-75.0), "shin.R:0": np.deg2rad(110.0),
+                                                      "thigh.L:0": 0.0, "shin.L:0": 0.15})
         found = next(track(model, cams, lambda f: images, [1], TrackerSettings(segment=False), plates=plates)).pose
         knee = knee_errors_deg(model, [found], [x])
         hip = hip_flexion_errors_deg(model, [found], [x])
