@@ -4,8 +4,11 @@ must-show figures on unseen data), then track them with ``bench_tracker.py --tak
     .venv/bin/python bench/unseen_takes.py [--cache ~/.cache/drapecap-bench] [--frames 240]
 
 tall: 1.84 m, long legs, a long wide skirt (16 x 40 mesh), CMU 131_03 (real mocap); short: 1.57 m, a short
-skirt (12 x 56 mesh), Xia "strutting" (real mocap). Four cameras on a ring, 640x480, lens distortion. The BVH
-files are read from ../shared/data/mocap beside the checkout (not copied into the project).
+skirt (12 x 56 mesh), Xia "strutting" (real mocap); both with four cameras on the paper's ring. heavy: 1.72 m,
+wide hips and thick thighs, a knee-length skirt (14 x 48 mesh), CMU 131_01 (real mocap), seen by the "high"
+layout (cameras 2.2-2.6 m up looking down, irregular azimuths, unequal lenses, about twice the ring's lens
+distortion). 640x480, lens distortion. The BVH files are read from ../shared/data/mocap beside the checkout (not
+copied into the project).
 """
 
 from __future__ import annotations
@@ -27,6 +30,9 @@ def unseen_settings(frames: int) -> dict:
     short = Anthropometry(height=1.57, hip_width=0.32, thigh_length=0.38, shank_length=0.37, ankle_height=0.07,
                           foot_length=0.23, waist_girth=0.68, hip_girth=0.93, thigh_girth=0.52, knee_girth=0.35,
                           calf_girth=0.33, ankle_girth=0.21)
+    heavy = Anthropometry(height=1.72, hip_width=0.38, thigh_length=0.43, shank_length=0.42, ankle_height=0.08,
+                          foot_length=0.26, waist_girth=0.86, hip_girth=1.12, thigh_girth=0.66, knee_girth=0.41,
+                          calf_girth=0.39, ankle_girth=0.24)
     return {
         f"unseen_tall_131_03_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'cmu_131_03.bvh'}", frames=frames, distortion=True, body=tall,
@@ -34,6 +40,9 @@ def unseen_settings(frames: int) -> dict:
         f"unseen_short_strutting_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'xia_strutting_01_000.bvh'}", frames=frames, distortion=True, body=short,
             skirt_spec=SkirtSpec(waist_circumference=0.72, hem_circumference=1.30, length=0.45, rings=12, columns=56)),
+        f"unseen_heavy_high_131_01_{frames}f": TakeSettings(
+            motion=f"bvh:{MOCAP / 'cmu_131_01.bvh'}", frames=frames, distortion=True, layout="high", body=heavy,
+            skirt_spec=SkirtSpec(waist_circumference=0.90, hem_circumference=1.70, length=0.55, rings=14, columns=48)),
     }
 
 

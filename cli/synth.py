@@ -58,7 +58,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-skirt", action="store_true", help="the no-skirt variant (legs only)")
     parser.add_argument("--noise", choices=NOISES, default=None,
                         help="degrade the footage: 25%% random pixels, random grey boxes, or a few corrupted frames")
-    parser.add_argument("--distortion", action="store_true", help="mild radial lens distortion on the footage")
+    parser.add_argument("--distortion", action="store_true", help="radial lens distortion on the footage")
+    parser.add_argument("--layout", choices=("ring", "high"), default="ring",
+                        help="camera layout: the paper's ring at hip height (default) or high cameras looking down "
+                             "at irregular azimuths with unequal lenses")
     parser.add_argument("--seed", type=int, default=0, help="seed of the degradations (default 0)")
     parser.add_argument("--preroll", type=int, default=60, help="cloth settling frames before the take (default 60)")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing take folder")
@@ -77,7 +80,8 @@ def run(args: argparse.Namespace) -> int:
     from ..sample_scenes.motions import MotionError
 
     settings = TakeSettings(motion=args.motion, frames=args.frames, size=tuple(args.size), skirt=not args.no_skirt,
-                            noise=args.noise, distortion=args.distortion, seed=args.seed, preroll=args.preroll)
+                            noise=args.noise, distortion=args.distortion, layout=args.layout, seed=args.seed,
+                            preroll=args.preroll)
     t0 = time.perf_counter()
 
     def progress(msg: str) -> None:

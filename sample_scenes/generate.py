@@ -29,7 +29,7 @@ from .degrade import NOISES, corrupt_frames, degrade
 from .meshes import body_mesh, skirt_mesh
 from .motions import FPS, make_motion, with_preroll
 from .render import Renderer, make_views, remove_views
-from .rig import fit_ring, ring_cameras, subject_points
+from .rig import fit_ring, layout_table, ring_cameras, subject_points
 from .stage import build_stage, footage_settings
 from .subject import ARMATURE_NAME, BODY_NAME, SKIRT_NAME, build_subject
 
@@ -51,7 +51,9 @@ class TakeSettings:
         size: (width, height) of the footage in pixels.
         skirt: False for the no-skirt variant.
         noise: None | "pixels" | "boxes" | "corrupt" | "paper" (noise, boxes and a corrupted run).
-        distortion: mild radial lens distortion on the footage (and in the calibration).
+        distortion: radial lens distortion on the footage (and in the calibration): mild on the "ring", about
+            twice that on the "high" layout.
+        layout: the cameras' layout (sample_scenes.rig.LAYOUTS): "ring" (the paper's) or "high".
         seed: seed of the degradations.
         preroll: cloth settling frames before the take.
         png_compression: 0-9 for the footage PNGs.
@@ -63,6 +65,7 @@ class TakeSettings:
     skirt: bool = True
     noise: str | None = None
     distortion: bool = False
+    layout: str = "ring"
     seed: int = 0
     preroll: int = 60
     png_compression: int = 3
@@ -78,6 +81,7 @@ class TakeSettings:
             raise ValueError(f"size must be at least 16x16 pixels, got {w}x{h}")
         if self.noise is not None and self.noise not in NOISES:
             raise ValueError(f"unknown noise {self.noise!r}; choose one of {', '.join(NOISES)}")
+        layout_table(self.layout)
         if self.preroll < 0:
             raise ValueError(f"preroll must be >= 0, got {self.preroll}")
 
@@ -95,8 +99,9 @@ def _fit_cameras(settings: TakeSettings, motion) -> tuple[list[Camera], float]:
         pts.append(v)
         bones.append(np.full(len(v), "pelvis"))
     points = subject_points(motion, body, np.concatenate(pts), list(np.concatenate(bones)))
-    radius, target = fit_ring(points, settings.size, target_z=0.62 * body.hip_joint_height)
-    return ring_cameras(radius, settings.size, target, settings.distortion, center_xy=target[:2]), radius
+    radius, target = fit_ring(points, settings.size, target_z=0.62 * body.hip_joint_height, layout=settings.layout)
+    return ring_cameras(radius, settings.size, target, settings.distortion, center_xy=target[:2],
+                        layout=settings.layout), radius
 
 
 def _save_copy(path: Path) -> None:
@@ -186,7 +191,7 @@ def _manifest(name: str, settings: TakeSettings, cameras: list[Camera], first: i
               corrupted: set[int], seconds: float) -> TakeManifest:
     synthetic = {"generator": "drapecap.sample_scenes", "motion": settings.motion, "skirt": settings.skirt,
                  "noise": settings.noise or "none", "distortion": settings.distortion, "seed": settings.seed,
-                 "preroll_frames": settings.preroll, "camera_ring_radius_m": radius,
+                 "preroll_frames": settings.preroll, "camera_layout": settings.layout, "camera_ring_radius_m": radius,
                  "corrupt_frames": sorted(corrupted), "generation_seconds": round(seconds, 1),
                  "anthropometry": {k: float(v) for k, v in asdict(settings.body).items()}}
     if settings.skirt:
@@ -221,7 +226,7 @@ def generate_take(out: Path | str, settings: TakeSettings | None = None, overwri
     first, last = settings.preroll + 1, settings.preroll + n
     cameras, radius = _fit_cameras(settings, full)
     w, h = settings.size
-    progress(f"cameras: ring of radius {radius:.1f} m, {w}x{h}{' with distortion' if settings.distortion else ''}")
+    progress(f"cameras: {settings.layout} layout of radius {radius:.1f} m, {w}x{h}{' with distortion' if settings.distortion else ''}")
     corrupted = (set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise in ("corrupt", "paper")
                  else set())
     with atomic_directory(out, overwrite=overwrite) as tmp:

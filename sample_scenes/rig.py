@@ -1,8 +1,10 @@
 """The four-camera ring around the capture volume, fitted so the subject stays in every view. Pure numpy.
 
-Like the paper's set-up: cameras on a ring (radius >= 3 m) at heights 1.0-1.5 m, aimed at the hips.
-Intrinsics are plausible for a 640x480 machine-vision camera (fx ~ 650-680 px, square pixels,
-principal point a few pixels off centre) and scale with the image size.
+Layout "ring", like the paper's set-up: cameras at the four diagonals (radius >= 3 m), heights 1.0-1.5 m, aimed
+at the hips; intrinsics plausible for a 640x480 machine-vision camera (fx ~ 650-680 px, square pixels,
+principal point a few pixels off centre), scaled with the image size. Layout "high", for re-measuring on a
+rig no tuning saw: irregular azimuths (gaps of 75-110 deg), cameras 2.2-2.6 m high looking down at the hips,
+wider and unequal lenses (fx 545-700 px) with about twice the ring's barrel distortion.
 """
 
 from __future__ import annotations
@@ -22,17 +24,25 @@ RING = (
     (135.0, 1.05, 655.0, (2.9, 3.8), -0.08, 0.015),
     (-135.0, 1.30, 668.0, (-4.4, -2.2), -0.05, 0.008),
 )
+HIGH = (
+    (10.0, 2.45, 560.0, (-6.0, 4.0), -0.16, 0.035),
+    (95.0, 2.20, 610.0, (5.5, -2.5), -0.14, 0.028),
+    (185.0, 2.60, 545.0, (3.0, 6.0), -0.18, 0.040),
+    (260.0, 2.30, 700.0, (-4.0, -5.0), -0.12, 0.022),
+)
+LAYOUTS = {"ring": RING, "high": HIGH}
 MIN_RADIUS = 3.0
 MAX_RADIUS = 9.0
 
 
 def ring_cameras(radius: float, size: tuple[int, int], target: np.ndarray, distortion: bool = False,
-                 center_xy: np.ndarray = np.zeros(2)) -> list[Camera]:
-    """Four cameras ``cam_01``..``cam_04`` on a ring of ``radius`` metres around ``center_xy``, aimed at ``target``."""
+                 center_xy: np.ndarray = np.zeros(2), layout: str = "ring") -> list[Camera]:
+    """Four cameras ``cam_01``..``cam_04`` of ``layout`` (a key of LAYOUTS) on a ring of ``radius`` metres around
+    ``center_xy``, aimed at ``target``."""
     w, h = size
     s = w / 640.0
     cams = []
-    for i, (az, height, fx, (dx, dy), k1, k2) in enumerate(RING):
+    for i, (az, height, fx, (dx, dy), k1, k2) in enumerate(layout_table(layout)):
         a = np.radians(az)
         eye = np.array([center_xy[0] + radius * np.cos(a), center_xy[1] + radius * np.sin(a), height])
         R, t = look_at(eye, target)
@@ -40,6 +50,14 @@ def ring_cameras(radius: float, size: tuple[int, int], target: np.ndarray, disto
         dist = np.array([k1, k2, 0.0, 0.0, 0.0]) if distortion else np.zeros(0)
         cams.append(Camera(name=f"cam_{i + 1:02d}", K=K, dist=dist, R=R, t=t, size=(w, h)))
     return cams
+
+
+def layout_table(layout: str) -> tuple:
+    """Per-camera rows of ``layout``; ValueError naming the choices for an unknown one."""
+    try:
+        return LAYOUTS[layout]
+    except KeyError:
+        raise ValueError(f"unknown camera layout {layout!r}; choose one of {', '.join(LAYOUTS)}") from None
 
 
 def subject_points(motion: Motion, body: Anthropometry, rest_points: np.ndarray,
@@ -65,8 +83,9 @@ def subject_points(motion: Motion, body: Anthropometry, rest_points: np.ndarray,
     return out
 
 
-def fit_ring(points: np.ndarray, size: tuple[int, int], target_z: float, margin: float = 0.06) -> tuple[float, np.ndarray]:
-    """Smallest ring radius (0.1 m steps, >= MIN_RADIUS) keeping every point inside every view.
+def fit_ring(points: np.ndarray, size: tuple[int, int], target_z: float, margin: float = 0.06,
+             layout: str = "ring") -> tuple[float, np.ndarray]:
+    """Smallest ring radius (0.1 m steps, >= MIN_RADIUS) keeping every point inside every view of ``layout``.
 
     Args:
         points: (F, N, 3) subject points over the take (metres).
@@ -82,7 +101,7 @@ def fit_ring(points: np.ndarray, size: tuple[int, int], target_z: float, margin:
     sample = flat[::step]
     for radius in np.arange(MIN_RADIUS, MAX_RADIUS + 1e-9, 0.1):
         ok = True
-        for cam in ring_cameras(float(radius), size, target, center_xy=center):
+        for cam in ring_cameras(float(radius), size, target, center_xy=center, layout=layout):
             depth = cam.world_to_camera(sample)[:, 2]
             uv = cam.project(sample, distort=False)
             if (np.any(depth < 0.5) or np.any(uv[:, 0] < margin * w) or np.any(uv[:, 0] > (1 - margin) * w)

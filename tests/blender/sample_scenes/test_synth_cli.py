@@ -28,7 +28,8 @@ class TestArguments:
         assert "BVH file not found" in err and "none.bvh" in err
 
     @pytest.mark.parametrize("argv,needle", [(["--size", "640"], "640x480"), (["--frames", "0"], ">= 1"),
-                                             (["--noise", "snow"], "invalid choice")])
+                                             (["--noise", "snow"], "invalid choice"),
+                                             (["--layout", "square"], "invalid choice")])
     def test_bad_values(self, tmp_path, capsys, argv, needle):
         assert needle in refuse([*argv, "--out", str(tmp_path / "t")], capsys)
 
@@ -63,11 +64,11 @@ class TestRun:
         pytest.importorskip("bpy")
         out = tmp_path / "t"
         code = main(["synth", "--motion", "knee_up", "--frames", "2", "--size", "32x24", "--no-skirt",
-                     "--noise", "corrupt", "--preroll", "2", "--out", str(out)])
+                     "--noise", "corrupt", "--layout", "high", "--preroll", "2", "--out", str(out)])
         assert code == 0
         text = capsys.readouterr().out
         assert "[synth" in text and "rendered frame 3 (1/2)" in text and "take written" in text
         toml = (out / "take.toml").read_text()
-        assert 'skirt = ""' in toml and 'noise = "corrupt"' in toml
+        assert 'skirt = ""' in toml and 'noise = "corrupt"' in toml and 'camera_layout = "high"' in toml
         assert not (out / "truth" / "skirt_vertices.npz").exists()
         assert len(list((out / "footage" / "cam_03").glob("*.png"))) == 2

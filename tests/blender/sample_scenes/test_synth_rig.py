@@ -26,23 +26,47 @@ class TestRingCameras:
         azimuths = sorted(np.degrees(np.arctan2(c.center[1], c.center[0])) for c in cams)
         np.testing.assert_allclose(np.diff(azimuths), 90.0)
 
+    def test_high_layout(self):
+        target = np.array([0.0, 0.0, 0.55])
+        cams = ring_cameras(4.0, (640, 480), target, distortion=True, layout="high")
+        assert [c.name for c in cams] == ["cam_01", "cam_02", "cam_03", "cam_04"]
+        for c in cams:
+            assert np.linalg.norm(c.center[:2]) == pytest.approx(4.0)
+            assert 2.2 <= c.center[2] <= 2.6
+            to_target = (target - c.center) / np.linalg.norm(target - c.center)
+            assert c.optical_axis @ to_target == pytest.approx(1.0)
+            assert to_target[2] < -0.35  # looking down by more than 20 deg
+            assert 540 <= c.K[0, 0] <= 700 and -0.2 <= c.dist[0] <= -0.12
+        azimuths = sorted(np.degrees(np.arctan2(c.center[1], c.center[0])) % 360 for c in cams)
+        np.testing.assert_allclose(np.diff(azimuths), [85.0, 90.0, 75.0])
+        assert len({round(c.K[0, 0]) for c in cams}) == 4
+
+    def test_unknown_layout_named(self):
+        with pytest.raises(ValueError, match="'square'.*ring, high"):
+            ring_cameras(4.0, (640, 480), np.zeros(3), layout="square")
+
     def test_scales_with_size(self):
         small = ring_cameras(3.5, (160, 120), np.zeros(3))[0]
         big = ring_cameras(3.5, (640, 480), np.zeros(3))[0]
         assert small.K[0, 0] * 4 == pytest.approx(big.K[0, 0]) and small.dist.size == 0
 
 
+def walk_points(body: Anthropometry) -> np.ndarray:
+    """(F, N, 3) body mesh vertices carried by their bones through a 240-frame walk."""
+    motion = make_motion("walk", 240, body)
+    mesh = body_mesh(body)
+    names = sorted(mesh.groups)
+    bones = list(np.asarray(names)[np.stack([mesh.groups[n] for n in names], 1).argmax(1)])
+    return subject_points(motion, body, mesh.vertices, bones)
+
+
 class TestFitRing:
-    def test_walk_stays_in_view(self):
-        body = Anthropometry()
-        motion = make_motion("walk", 240, body)
-        mesh = body_mesh(body)
-        names = sorted(mesh.groups)
-        bones = list(np.asarray(names)[np.stack([mesh.groups[n] for n in names], 1).argmax(1)])
-        pts = subject_points(motion, body, mesh.vertices, bones)
-        radius, target = fit_ring(pts, (640, 480), 0.56)
-        assert 3.0 <= radius <= 6.0
-        for cam in ring_cameras(radius, (640, 480), target, center_xy=target[:2]):
+    @pytest.mark.parametrize("layout, largest", [("ring", 6.0), ("high", 7.0)])
+    def test_walk_stays_in_view(self, layout: str, largest: float):
+        pts = walk_points(Anthropometry())
+        radius, target = fit_ring(pts, (640, 480), 0.56, layout=layout)
+        assert 3.0 <= radius <= largest
+        for cam in ring_cameras(radius, (640, 480), target, center_xy=target[:2], layout=layout):
             uv = cam.project(pts.reshape(-1, 3))
             assert uv.min() > 0 and uv[:, 0].max() < 640 and uv[:, 1].max() < 480
 
