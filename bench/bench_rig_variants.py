@@ -3,7 +3,7 @@ rolled so that they bend about their local Z axis; print each one's accuracy and
 are from the original rig's.
 
     .venv/bin/python bench/bench_rig_variants.py --generate walk --frames 240
-    .venv/bin/python bench/bench_rig_variants.py --takes TAKE_DIR [--track A:B]
+    .venv/bin/python bench/bench_rig_variants.py --takes TAKE_DIR [--track A:B] [--cloth on]
 
 Variant takes (links to the original's footage, a changed subject.blend) are made under the cache folder.
 """
@@ -37,6 +37,8 @@ def main(argv=None) -> int:
     p.add_argument("--frames", type=int, default=240)
     p.add_argument("--track", default="", help="A:B frames to track (default: the whole take)")
     p.add_argument("--size", default="640x480")
+    p.add_argument("--cloth", choices=("on", "off"), default="off",
+                   help="track skirt takes with the cloth model (its skirt hangs from the renamed pelvis bone)")
     p.add_argument("--cache", default=str(Path.home() / ".cache" / "drapecap-bench"))
     args = p.parse_args(argv)
     from drapecap.cli.evaluate import print_table
@@ -51,11 +53,12 @@ def main(argv=None) -> int:
         p.error("nothing to benchmark: give --takes or --generate")
     rows, diffs = {}, {}
     for take in takes:
-        base = bench_take(take, args.track, True, cloth=False, keep_angles=True)
+        cloth = args.cloth == "on"
+        base = bench_take(take, args.track, True, cloth=cloth, keep_angles=True)
         rows[take.name] = base
         for variant in VARIANTS:
             vtake = make_variant_take(take, cache / "rig_variants" / f"{take.name}_{variant}", variant)
-            row = bench_take(vtake, args.track, True, cloth=False, keep_angles=True)
+            row = bench_take(vtake, args.track, True, cloth=cloth, keep_angles=True)
             rows[vtake.name] = row
             diffs[vtake.name] = angle_difference(row["angles"], base["angles"])
     print()
