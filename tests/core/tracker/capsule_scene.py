@@ -56,6 +56,19 @@ def ring_cameras(size=(320, 240), radius=3.5, height=1.2, count=4, f=380.0) -> l
     return cams
 
 
+def high_fisheye_cameras(size=(320, 240)) -> list[Camera]:
+    """Four cameras 2.2-2.6 m up looking down at irregular azimuths, wide equidistant fisheye lenses of unequal
+    focal lengths (another layout and lens model than :func:`ring_cameras`)."""
+    cams = []
+    for k, (az, height, f, k1) in enumerate(((10, 2.45, 190.0, 0.04), (95, 2.2, 215.0, 0.02),
+                                              (185, 2.6, 180.0, 0.05), (260, 2.3, 240.0, 0.01))):
+        a = np.deg2rad(az)
+        R, t = look_at([2.6 * np.cos(a), 2.6 * np.sin(a), height], [0, 0, 0.6])
+        K = [[f, 0, size[0] / 2 - 0.5 - 2], [0, f, size[1] / 2 - 0.5 + 3], [0, 0, 1]]
+        cams.append(Camera(f"fish{k + 1}", K, [k1, -0.01, 0.0, 0.0], R, t, size, fisheye=True))
+    return cams
+
+
 def backgrounds(cameras, seed=0) -> list[np.ndarray]:
     rng = np.random.default_rng(seed)
     out = []

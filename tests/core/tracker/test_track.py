@@ -8,7 +8,7 @@ from drapecap.core.tracker.frame import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
 from drapecap.core.tracker.track import initial_pose, leg_grid, track
 
-from .capsule_scene import backgrounds, capsule_model, render, ring_cameras, walk_poses
+from .capsule_scene import backgrounds, capsule_model, high_fisheye_cameras, render, ring_cameras, walk_poses
 
 
 def dof_errors_deg(model, poses, truth, names):
@@ -49,6 +49,20 @@ class TestTrack:
         assert err.max() < 1.5
         assert ious.min() > 0.95
         assert all(set(r.timings) >= {"read", "segment", "silhouette", "correspond", "solve", "total"} for r in results)
+
+    def test_walk_through_fisheye_lenses_from_high_cameras(self):
+        model = capsule_model()
+        cams = high_fisheye_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 4)
+        frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
+        results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(segment=False),
+                             plates=plates, start_pose=rough_start(model, truth[0], seed=2)))
+        err = knee_errors_deg(model, [r.pose for r in results], truth)
+        ious = np.array([r.iou for r in results])
+        print("fisheye knee errors (deg):", np.round(err, 2).tolist(), "mean IoU", ious.mean())
+        assert err.max() < 1.5
+        assert ious.min() > 0.93
 
     def test_walk_with_level_set_segmentation(self):
         model = capsule_model()
