@@ -42,7 +42,21 @@ class TrackerSettings:
         headings: initial headings tried on the first frame, degrees.
         initial_stride_deg: hip flexion of the strides (one leg forward, the other back) tried at every heading.
         search_height_px: the first frame's search runs on images downscaled to about this height (never
-            upscaled); the best few guesses are refined at full size.
+            upscaled); the best ``search_refined`` guesses are refined at full size.
+        first_icp_factor: the first frame's fits (without history: from a start pose or the search's guesses)
+            and the search's full-size refinements run this many times ``icp_iterations`` ICP rounds.
+        search_refined: the search's best coarse fits (3 ICP rounds on the downscaled images) refined at full size,
+            the best of them kept. They are refined with the first frame's budget (``first_icp_factor``), not
+            ``icp_iterations``: the coarse fits stop short of their basins by different amounts and a 10-round
+            refinement still ranks them by how far they got. The dance started at frame 81 (left hip 36, knee
+            53 deg) had its coarse fits at the true heading 2nd and 6th (0.223 / 0.242), level with one turned by
+            113 deg with both knees bent (0.223); refined with 10 rounds that one came first (0.183 against 0.187 /
+            0.177 for the 2nd / 6th) and all 17 frames were lost; with 30 rounds the 2nd came first among the best
+            3 (0.157 against 0.165 and 0.179): knee 1.37 deg, hip flexion 0.73, none lost. The bench takes' first
+            frames (61) changed, their knee / hip errors the same or lower (dance 1.31 / 2.37 -> 0.81 / 1.00,
+            strutting 1.53 / 3.91 -> 0.77 / 0.49) but the knee-up's (0.80 / 1.91 -> 0.88 / 1.95); the first frame
+            +5 % / +22 % (tall / dance, each run right after main's on a shared machine). With 6 refined the dance's
+            6th came first (0.105; knee 1.45, hip 1.19, none lost), the other first frames as with 3, +23 % time.
         consistent_first_masks: the first frame's plate differences are kept only where the next
             ``first_vote_frames`` frames and the other views' visual hull (voxels of ``hull_voxel_m``) confirm
             them (removes transient occluders and clutter; core.tracker.consistent_masks).
@@ -129,6 +143,8 @@ class TrackerSettings:
     headings: tuple[float, ...] = tuple(range(0, 360, 30))
     initial_stride_deg: float = 20.0
     search_height_px: int = 240
+    first_icp_factor: int = 3
+    search_refined: int = 3
     consistent_first_masks: bool = True
     first_vote_frames: int = 2
     hull_voxel_m: float = 0.03

@@ -70,7 +70,8 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     The search runs on images downscaled to about ``settings.search_height_px`` rows: the rest pose placed at the
     silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
     the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
-    flexions and one leg raised (:func:`leg_grid`); the best few are refined at full resolution.
+    flexions and one leg raised (:func:`leg_grid`); the best ``settings.search_refined`` are refined at full
+    resolution with the first frame's ICP budget and the best of those is kept.
 
     The plate differences are first made consistent (core.tracker.consistent_masks): confirmed by the next
     frames' (``later_images``, one image list per frame) and by the other views' visual hull.
@@ -118,10 +119,12 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
         coarse_fits.append(search(x))
         yield
     coarse_fits += [f for h in best_headings for f in per_heading[h]]
-    best_few = np.argsort([search_error(x) for x in coarse_fits])[:3]
+    best_few = np.argsort([search_error(x) for x in coarse_fits])[:settings.search_refined]
+    # refined with the first frame's own ICP budget: a fit stopped early ranks by how far it got, not by its basin
+    refine = replace(settings, icp_iterations=settings.first_icp_factor * settings.icp_iterations)
     refined = []
     for i in best_few:
-        refined.append(solve(coarse_fits[i]))
+        refined.append(solve(coarse_fits[i], refine))
         yield
     best = min(refined, key=error)
     turn = np.zeros(model.chain.layout.size)
@@ -267,7 +270,8 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
     """
     settings = settings or TrackerSettings()
     first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
-                             prior_root_weight=0.0, icp_iterations=3 * settings.icp_iterations)
+                             prior_root_weight=0.0,
+                             icp_iterations=settings.first_icp_factor * settings.icp_iterations)
     hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
     previous_images: list[np.ndarray | None] = []
     try:

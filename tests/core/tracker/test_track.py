@@ -6,7 +6,7 @@ import numpy as np
 
 from drapecap.core.tracker.frame import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
-from drapecap.core.tracker.track import initial_pose, leg_grid, track
+from drapecap.core.tracker.track import initial_pose, leg_grid, search_candidates, start_leg_configs, track
 
 from .capsule_scene import backgrounds, capsule_model, high_fisheye_cameras, render, ring_cameras, walk_poses
 
@@ -118,7 +118,8 @@ class TestInitialPose:
         err = knee_errors_deg(model, [found], [x])
         yaw_err = np.rad2deg(np.linalg.norm(model.chain.local(x, found)[:3]))
         print("initial pose: knee error", err, "root rotation error", yaw_err)
-        # Capsule legs show their heading only through the small feet: measured 6.6 deg here.
+        # Capsule legs show their heading only through the small feet: measured 1.7 deg here (6.6 while the
+        # search's refinements ran 10 ICP rounds instead of the first frame's 30).
         assert yaw_err < 10.0 and err.max() < 2.0
 
     def test_subject_with_a_knee_lifted_high_found_without_a_start_pose(self):
@@ -130,9 +131,28 @@ class TestInitialPose:
         knee = knee_errors_deg(model, [found], [x])
         hip = hip_flexion_errors_deg(model, [found], [x])
         print("lifted knee: knee errors", knee, "hip flexion errors", hip)
-        # measured: knees 0.6 / 0.3, hips 5.1 / 4.8 (the capsule pelvis pitched by 4.5 deg); without the raised-leg
-        # starts the search ended with the hips 26 / 48 deg off and the root turned by 31 deg
+        # measured: knees 0.6 / 0.3, hips 5.7 / 5.5 (the capsule pelvis pitched; 5.1 / 4.8 while the refinements ran
+        # 10 ICP rounds); without the raised-leg starts the search ended with the hips 26 / 48 deg off and the root
+        # turned by 31 deg
         assert knee.max() < 3.0 and hip.max() < 8.0
+
+    def test_search_refines_the_set_number_of_its_coarse_fits(self):
+        # one tick per fit: every heading with each start leg configuration, the grid at the two best headings,
+        # then the ``search_refined`` best coarse fits at full size (the 180-degree turn is not a tick)
+        model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
+        settings = TrackerSettings(segment=False, headings=(0.0, 180.0), initial_hip_grid_deg=(0.0,),
+                                   initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=(), search_refined=2)
+        search = search_candidates(model, cams, images, plates, settings, StageTimer())
+        ticks = 0
+        while True:
+            try:
+                next(search)
+            except StopIteration as done:
+                guesses = done.value
+                break
+            ticks += 1
+        assert ticks == 2 * len(start_leg_configs(0.0)) + 2 * len(leg_grid(model.chain, x, settings)) + 2
+        assert len(guesses) == 2
 
 
 class TestLegGrid:
