@@ -64,7 +64,12 @@ class TrackerSettings:
             start poses at the two best headings.
         initial_raised_legs_deg: (hip, knee) flexions of one leg raised, tried on either side (and with either sign
             of the hip DoF, whose forward direction depends on the rig) as further first-frame starts (the other leg
-            straight): a take may start with a knee lifted far past the grid.
+            straight): a take may start with a knee lifted far past the grid. Knee 50 at hip 70 since session 14: the
+            tall subject started at frame 141 (right hip 69, knee 54) had no start near it, its best refined fit came
+            from the knee-100 start (0.284, hip 85 / knee 95) and the first frame's fit ended at hip 89 / knee 82 (3
+            frames lost; 71 / 58 from the same start refined with 10 rounds, by chance); with it the best refined fit
+            is 0.121 (hip 68, knee 59) and 141-157 none lost (knee 2.14 deg, hip flexion 3.66; main's 1.68 / 2.46).
+            8 more coarse fits (about 3 s); the bench takes' first frames (61) the same as without it.
         skirt_weight: weight of correspondences on the draped skirt's outline relative to the body's (the
             kinematic draping only approximates the cloth; 0 = the skirt only hides the legs' rims). 0.5: over the
             four 240-frame skirt takes knee 1.50 deg on average against 1.66 with 1.0, the degraded walk 1.23
@@ -150,7 +155,7 @@ class TrackerSettings:
     hull_voxel_m: float = 0.03
     initial_hip_grid_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
-    initial_raised_legs_deg: tuple[tuple[float, float], ...] = ((70.0, 100.0),)
+    initial_raised_legs_deg: tuple[tuple[float, float], ...] = ((70.0, 100.0), (70.0, 50.0))
     skirt_weight: float = 0.5
     pelvis_rim_weight: float = 3.0
     skirt_waist_weight: float | None = 0.2
