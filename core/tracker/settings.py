@@ -175,3 +175,13 @@ class TrackerSettings:
     broken_view_fraction: float = 0.5
     lost_iou: float = 0.6
     seed: int = 0
+
+    def __post_init__(self) -> None:
+        for label in ("first_icp_factor", "search_refined"):
+            if getattr(self, label) < 1:
+                raise ValueError(f"TrackerSettings: {label} must be >= 1, got {getattr(self, label)}")
+
+    @property
+    def first_icp_iterations(self) -> int:
+        """ICP rounds of the first frame's fits and of the search's full-size refinements."""
+        return self.first_icp_factor * self.icp_iterations

@@ -121,7 +121,7 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     coarse_fits += [f for h in best_headings for f in per_heading[h]]
     best_few = np.argsort([search_error(x) for x in coarse_fits])[:settings.search_refined]
     # refined with the first frame's own ICP budget: a fit stopped early ranks by how far it got, not by its basin
-    refine = replace(settings, icp_iterations=settings.first_icp_factor * settings.icp_iterations)
+    refine = replace(settings, icp_iterations=settings.first_icp_iterations)
     refined = []
     for i in best_few:
         refined.append(solve(coarse_fits[i], refine))
@@ -271,7 +271,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
     settings = settings or TrackerSettings()
     first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
                              prior_root_weight=0.0,
-                             icp_iterations=settings.first_icp_factor * settings.icp_iterations)
+                             icp_iterations=settings.first_icp_iterations)
     hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
     previous_images: list[np.ndarray | None] = []
     try:
