@@ -12,33 +12,29 @@ from drapecap.sample_scenes.rig import fit_ring, ring_cameras, subject_points
 
 
 class TestRingCameras:
-    def test_layout_and_intrinsics(self):
-        target = np.array([0.0, 0.0, 0.85])
-        cams = ring_cameras(3.5, (640, 480), target, distortion=True)
+    # layout, heights (m), fx range (px at 640), k1 range, azimuth gaps (deg)
+    @pytest.mark.parametrize("layout, heights, fx, k1, gaps", [
+        ("ring", (1.0, 1.5), (600, 700), (-0.1, -0.05), [90.0, 90.0, 90.0]),
+        ("high", (2.2, 2.6), (540, 700), (-0.2, -0.12), [85.0, 90.0, 75.0]),
+    ])
+    def test_layout_and_intrinsics(self, layout, heights, fx, k1, gaps):
+        target = np.array([0.0, 0.0, 0.55])
+        cams = ring_cameras(3.5, (640, 480), target, distortion=True, layout=layout)
         assert [c.name for c in cams] == ["cam_01", "cam_02", "cam_03", "cam_04"]
         for c in cams:
             assert np.linalg.norm(c.center[:2]) == pytest.approx(3.5)
-            assert 1.0 <= c.center[2] <= 1.5
+            assert heights[0] <= c.center[2] <= heights[1]
             to_target = (target - c.center) / np.linalg.norm(target - c.center)
             assert c.optical_axis @ to_target == pytest.approx(1.0)
-            assert 600 <= c.K[0, 0] <= 700 and c.K[0, 0] == c.K[1, 1]
-            assert 0 < abs(c.K[0, 2] - 319.5) < 10 and -0.1 <= c.dist[0] <= -0.05
-        azimuths = sorted(np.degrees(np.arctan2(c.center[1], c.center[0])) for c in cams)
-        np.testing.assert_allclose(np.diff(azimuths), 90.0)
-
-    def test_high_layout(self):
-        target = np.array([0.0, 0.0, 0.55])
-        cams = ring_cameras(4.0, (640, 480), target, distortion=True, layout="high")
-        assert [c.name for c in cams] == ["cam_01", "cam_02", "cam_03", "cam_04"]
-        for c in cams:
-            assert np.linalg.norm(c.center[:2]) == pytest.approx(4.0)
-            assert 2.2 <= c.center[2] <= 2.6
-            to_target = (target - c.center) / np.linalg.norm(target - c.center)
-            assert c.optical_axis @ to_target == pytest.approx(1.0)
-            assert to_target[2] < -0.35  # looking down by more than 20 deg
-            assert 540 <= c.K[0, 0] <= 700 and -0.2 <= c.dist[0] <= -0.12
+            assert fx[0] <= c.K[0, 0] <= fx[1] and c.K[0, 0] == c.K[1, 1]
+            assert 0 < abs(c.K[0, 2] - 319.5) < 10 and k1[0] <= c.dist[0] <= k1[1]
         azimuths = sorted(np.degrees(np.arctan2(c.center[1], c.center[0])) % 360 for c in cams)
-        np.testing.assert_allclose(np.diff(azimuths), [85.0, 90.0, 75.0])
+        np.testing.assert_allclose(np.diff(azimuths), gaps)
+
+    def test_high_cameras_look_down_through_unequal_lenses(self):
+        target = np.array([0.0, 0.0, 0.55])
+        cams = ring_cameras(4.0, (640, 480), target, layout="high")
+        assert all((target - c.center)[2] / np.linalg.norm(target - c.center) < -0.35 for c in cams)  # > 20 deg
         assert len({round(c.K[0, 0]) for c in cams}) == 4
 
     def test_unknown_layout_named(self):

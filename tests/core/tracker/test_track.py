@@ -33,33 +33,30 @@ def rough_start(model, x, seed=0):
     return model.chain.clamp(model.chain.retract(x, delta))
 
 
+def track_walk_from_rough_start(cams, n_frames: int, seed: int = 0):
+    """The capsule walk of ``n_frames`` seen by ``cams``, tracked without segmentation from a rough start:
+    (results, (frames, 2) knee errors in degrees, (frames, C) IoUs)."""
+    model = capsule_model()
+    plates = backgrounds(cams)
+    truth = walk_poses(model, n_frames)
+    frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
+    results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(segment=False),
+                         plates=plates, start_pose=rough_start(model, truth[0], seed=seed)))
+    assert [r.frame for r in results] == list(frames)
+    err = knee_errors_deg(model, [r.pose for r in results], truth)
+    return results, err, np.array([r.iou for r in results])
+
+
 class TestTrack:
     def test_walk_from_a_rough_start(self):
-        model = capsule_model()
-        cams = ring_cameras()
-        plates = backgrounds(cams)
-        truth = walk_poses(model, 6)
-        frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
-        results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(segment=False),
-                             plates=plates, start_pose=rough_start(model, truth[0])))
-        assert [r.frame for r in results] == list(frames)
-        err = knee_errors_deg(model, [r.pose for r in results], truth)
-        ious = np.array([r.iou for r in results])
+        results, err, ious = track_walk_from_rough_start(ring_cameras(), 6)
         print("knee errors (deg):", np.round(err, 2).tolist(), "mean IoU", ious.mean())
         assert err.max() < 1.5
         assert ious.min() > 0.95
         assert all(set(r.timings) >= {"read", "segment", "silhouette", "correspond", "solve", "total"} for r in results)
 
     def test_walk_through_fisheye_lenses_from_high_cameras(self):
-        model = capsule_model()
-        cams = high_fisheye_cameras()
-        plates = backgrounds(cams)
-        truth = walk_poses(model, 4)
-        frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
-        results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(segment=False),
-                             plates=plates, start_pose=rough_start(model, truth[0], seed=2)))
-        err = knee_errors_deg(model, [r.pose for r in results], truth)
-        ious = np.array([r.iou for r in results])
+        _, err, ious = track_walk_from_rough_start(high_fisheye_cameras(), 4, seed=2)
         print("fisheye knee errors (deg):", np.round(err, 2).tolist(), "mean IoU", ious.mean())
         assert err.max() < 1.5
         assert ious.min() > 0.93
