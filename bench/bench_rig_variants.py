@@ -52,8 +52,8 @@ def main(argv=None) -> int:
     if not takes:
         p.error("nothing to benchmark: give --takes or --generate")
     rows, diffs = {}, {}
+    cloth = args.cloth == "on"
     for take in takes:
-        cloth = args.cloth == "on"
         base = bench_take(take, args.track, True, cloth=cloth, keep_angles=True)
         rows[take.name] = base
         for variant in VARIANTS:

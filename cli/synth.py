@@ -10,6 +10,8 @@ from pathlib import Path
 
 MOTIONS = ("walk", "dance", "knee_up", "knee_bend")
 NOISES = ("pixels", "boxes", "corrupt")
+# the keys of sample_scenes.rig.LAYOUTS, spelled here: importing it pulls OpenCV into every command's start-up
+LAYOUTS = ("ring", "high")
 
 
 def _motion(value: str) -> str:
@@ -59,7 +61,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--noise", choices=NOISES, default=None,
                         help="degrade the footage: 25%% random pixels, random grey boxes, or a few corrupted frames")
     parser.add_argument("--distortion", action="store_true", help="radial lens distortion on the footage")
-    parser.add_argument("--layout", choices=("ring", "high"), default="ring",
+    parser.add_argument("--layout", choices=LAYOUTS, default="ring",
                         help="camera layout: the paper's ring at hip height (default) or high cameras looking down "
                              "at irregular azimuths with unequal lenses")
     parser.add_argument("--seed", type=int, default=0, help="seed of the degradations (default 0)")

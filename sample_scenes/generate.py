@@ -226,7 +226,8 @@ def generate_take(out: Path | str, settings: TakeSettings | None = None, overwri
     first, last = settings.preroll + 1, settings.preroll + n
     cameras, radius = _fit_cameras(settings, full)
     w, h = settings.size
-    progress(f"cameras: {settings.layout} layout of radius {radius:.1f} m, {w}x{h}{' with distortion' if settings.distortion else ''}")
+    lens = " with distortion" if settings.distortion else ""
+    progress(f"cameras: {settings.layout} layout of radius {radius:.1f} m, {w}x{h}{lens}")
     corrupted = (set(corrupt_frames(range(first, last + 1), settings.seed)) if settings.noise in ("corrupt", "paper")
                  else set())
     with atomic_directory(out, overwrite=overwrite) as tmp:

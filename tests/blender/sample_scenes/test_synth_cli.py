@@ -33,6 +33,12 @@ class TestArguments:
     def test_bad_values(self, tmp_path, capsys, argv, needle):
         assert needle in refuse([*argv, "--out", str(tmp_path / "t")], capsys)
 
+    def test_layout_choices_are_the_generators(self):
+        from drapecap.cli.synth import LAYOUTS
+        from drapecap.sample_scenes.rig import LAYOUTS as GENERATOR_LAYOUTS
+
+        assert LAYOUTS == tuple(GENERATOR_LAYOUTS)
+
     def test_out_required(self, capsys):
         assert "--out" in refuse(["--motion", "walk"], capsys)
 
