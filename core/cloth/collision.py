@@ -35,6 +35,7 @@ from scipy.sparse import csr_matrix
 from scipy.spatial import cKDTree
 
 from ..mesh import check_mesh, orient_outward
+from .fastnp import any_true, einsum, true_indices
 
 # points per k-d tree leaf: a cheaper build and ~30 % faster queries than scipy's 16 for the
 # draping queries (a few dozen to a thousand points near the surface), measured on the legs body
@@ -227,10 +228,10 @@ class CollisionBody:
         else:
             dist, idx = self.tree.query(P, k=1, distance_upper_bound=float(upper_bound))
             far = np.isinf(dist)
-            any_far = bool(far.any())
+            any_far = any_true(far)
             if any_far:
                 idx[far] = 0
-        plane = np.einsum("ij,ij->i", P - self.samples.take(idx, axis=0), self.normals.take(idx, axis=0))
+        plane = einsum("ij,ij->i", P - self.samples.take(idx, axis=0), self.normals.take(idx, axis=0))
         sd = np.sign(plane) * np.maximum(np.abs(plane), dist - 0.5 * self.spacing)
         if any_far:
             sd[far] = float(upper_bound)
@@ -262,7 +263,7 @@ class CollisionBody:
         for _ in range(passes):
             sd, idx, plane, _ = self._query(P[rows], upper_bound)
             move = sd < margin
-            if not move.any():
+            if not any_true(move):
                 break
             rows, idx, plane = rows[move], idx[move], plane[move]
             P[rows] += (margin - plane)[:, None] * self.normals[idx]
@@ -278,11 +279,11 @@ class CollisionBody:
         """
         P = np.array(points, dtype=np.float64).reshape(-1, 3)
         sd, idx, plane, far = self._query(P, upper_bound)
-        move = np.flatnonzero(sd < margin)
+        move = true_indices(sd < margin)
         if move.size:
             P[move] += (margin - plane.take(move))[:, None] * self.normals.take(idx.take(move), axis=0)
             sd[move] = margin
-        if far.any():
+        if any_true(far):
             sd[far] = float(upper_bound) - 0.5 * self.spacing
         return P, sd
 

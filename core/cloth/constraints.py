@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from .collision import Collider
+from .fastnp import einsum, true_indices
 from .grid import edge_lengths
 from .rows import scatter_rows
 
@@ -237,8 +238,8 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         X0 = X.copy() if collider is not None or momentum else None  # positions at the sweep's start
         for ia, ib, limit2, goal, inv_rest, ka, kb, ra, rb in groups:
             d = X[ib] - X[ia]
-            L2 = np.einsum("...k,...k->...", d, d)
-            bad = np.flatnonzero(L2 > limit2)  # only the stretched edges move their ends
+            L2 = einsum("...k,...k->...", d, d)
+            bad = true_indices(L2 > limit2)  # only the stretched edges move their ends
             if not bad.size:
                 continue
             changed = True
@@ -257,9 +258,9 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         X_last = X0
         if collider is not None:
             D = X - X0
-            n = np.sqrt(np.einsum("...k,...k->...", D, D))
+            n = np.sqrt(einsum("...k,...k->...", D, D))
             reach = np.maximum(lower, 0.0) + max_move
-            far = np.flatnonzero(n > reach)
+            far = true_indices(n > reach)
             if far.size:
                 nf, rf = n.reshape(-1), reach.reshape(-1)
                 r_far = rf.take(far)
@@ -267,7 +268,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                              + D.reshape(-1, 3).take(far, axis=0) * (r_far / nf.take(far))[:, None])
                 nf[far] = r_far
             lower -= n
-            check = np.flatnonzero(lower < margin)
+            check = true_indices(lower < margin)
             if check.size:
                 bound = margin + max_move + 1e-3
                 if push_with_distance is not None:  # new lower bounds: the distances found

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .collision import Collider
+from .fastnp import all_true, any_true, einsum, true_indices
 from .params import DrapeParams
 from .rows import scatter_rows
 from .segments import Segments, find_segments
@@ -84,13 +85,13 @@ def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     x, y, z = axis[:, 0] * s, axis[:, 1] * s, axis[:, 2] * s
     Rm = ((1.0 - c)[:, None, None] * axis[:, :, None]) * axis[:, None, :]
     # c I + [axis]_x sin, added in one operation (a + (-b) is exactly a - b)
-    Rm += np.stack([c, -z, y, z, c, -x, -y, x, c], axis=1).reshape(-1, 3, 3)
+    Rm += np.array([c, -z, y, z, c, -x, -y, x, c]).T.reshape(-1, 3, 3)
     return Rm
 
 
 def _rotate_about(rel: np.ndarray, rotations: np.ndarray) -> np.ndarray:
     """(n, 3) vectors ``rel`` rotated by (n, 3, 3) matrices."""
-    return np.einsum("nij,nj->ni", rotations, rel)
+    return einsum("nij,nj->ni", rotations, rel)
 
 
 def flat_views(state: DrapeState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -115,9 +116,9 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     touch = np.zeros(state.fixed.shape, dtype=bool)
     flat_all, s_all, key_all = seg.members()
     sel = (seg.valid & (angle != 0)).take(s_all)
-    if not sel.any():
+    if not any_true(sel):
         return touched, touch
-    everyone = bool(sel.all())
+    everyone = all_true(sel)
     f, s = (flat_all, s_all) if everyone else (flat_all[sel], s_all[sel])
     Pf, sdf, exf = flat_views(state)
     old = Pf.take(f, axis=0)
@@ -128,15 +129,15 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
     # a particle moving by d from signed distance >= sd stays at >= sd - d: query only the
     # particles that might come within the threshold, keep a lower bound for the others
     move = cand - old
-    sd_c = sd_cur - np.sqrt(np.einsum("ij,ij->i", move, move))
+    sd_c = sd_cur - np.sqrt(einsum("ij,ij->i", move, move))
     near = sd_c < params.threshold
-    if near.any():
+    if any_true(near):
         sd_c[near] = collider.signed_distance(cand[near], upper_bound=params.query_bound)
     exact_c = near & (sd_c < params.query_bound)
     contact = near & (sd_c < params.threshold)
-    if contact.any():
+    if any_true(contact):
         stale = contact & ~exf.take(f)
-        if stale.any():  # the secant needs the true distance where the particle is now
+        if any_true(stale):  # the secant needs the true distance where the particle is now
             sd_cur[stale] = collider.signed_distance(old[stale])
         key = np.where(contact, key_all if everyone else key_all[sel], np.inf)
         best = np.full(S, np.inf)
@@ -153,13 +154,13 @@ def rotate_with_contact(state: DrapeState, seg: Segments, axis: np.ndarray, angl
         touch.reshape(-1)[f[first]] = True
         a = alpha.take(s)
         part = a < 1.0
-        if part.any():
+        if any_true(part):
             sp = s[part]
             cand[part] = pivot[part] + _rotate_about(rel[part], _rotations(axis, angle * alpha).take(sp, axis=0))
             move = cand[part] - old[part]
             cur = sd_cur[part]
             sd_c[part] = np.where(near[part], cur + a[part] * (sd_c[part] - cur),
-                                  cur - np.sqrt(np.einsum("ij,ij->i", move, move)))
+                                  cur - np.sqrt(einsum("ij,ij->i", move, move)))
             exact_c &= ~part
     scatter_rows(Pf, f, cand)
     sdf[f] = sd_c
@@ -179,7 +180,7 @@ def _swing(seg: Segments, up: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     d = seg.far - seg.pivot
     du = d @ up
     dh = d - du[:, None] * up  # projected onto the pivot's horizontal plane
-    hn = np.sqrt(np.einsum("ij,ij->i", dh, dh))
+    hn = np.sqrt(einsum("ij,ij->i", dh, dh))
     phi = np.arctan2(hn, -du)
     rest = (hn < _EPS) | ~seg.valid
     # up x (dh / |dh|): the horizontal direction turned by 90 degrees about up
@@ -203,7 +204,7 @@ def current_segments(state: DrapeState) -> Segments:
     """Segments of the state, re-using the layout of the previous call while the fixed mask is
     unchanged (pivots are fixed particles and do not move; far ends are re-read)."""
     cached = state.layout
-    if cached is not None and not cached[1].loose and (cached[0] == state.fixed).all():
+    if cached is not None and not cached[1].loose and all_true(cached[0] == state.fixed):
         return cached[1].refreshed(state.P)
     seg = find_segments(state.fixed, state.P)
     state.layout = (state.fixed.copy(), seg)
@@ -215,7 +216,7 @@ def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -
     nothing moved (all fixed or at rest)."""
     seg = current_segments(state)
     axis, angle = swing_axes(seg, params.step, params.up)
-    if not (angle > 0).any():
+    if not any_true(angle > 0):
         return False
     _, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
     state.fixed |= touch
@@ -246,16 +247,16 @@ def kinematic_pass(state: DrapeState, collider: Collider, params: DrapeParams) -
         return state.iterations < params.iterations and kinematic_step(state, collider, params)
     axis, phi, rest = _swing(seg, params.up)
     live = ~rest & (steps < params.iterations)
-    if not live.any():
+    if not any_true(live):
         return False
     # segments that all touched in the last iteration roll along the body: the next one touches again
-    rolling = state.touched_last is not None and bool(state.touched_last[live].all())
+    rolling = state.touched_last is not None and all_true(state.touched_last[live])
     if not rolling and _look_ahead(state, seg, axis, phi, live, collider, params):
         seg = seg.refreshed(state.P)
         axis, phi, rest = _swing(seg, params.up)
         live = ~rest & (steps < params.iterations)
     angle = np.where(live, np.minimum(params.step, phi), 0.0)
-    if (angle > 0).any():
+    if any_true(angle > 0):
         state.touched_last, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
         state.fixed |= touch
         steps[angle > 0] += 1
@@ -274,7 +275,7 @@ def _look_ahead(state: DrapeState, seg: Segments, axis: np.ndarray, phi: np.ndar
     if not n or 2 * n > _AHEAD_POINTS:
         return False
     K = min(_AHEAD_STEPS, _AHEAD_POINTS // n)
-    ids = np.flatnonzero(live)
+    ids = true_indices(live)
     lut = np.zeros(live.shape[0], dtype=np.int64)
     lut[ids] = np.arange(ids.size)
     f, s = flat_all[sel], lut.take(s_all[sel])
@@ -283,12 +284,12 @@ def _look_ahead(state: DrapeState, seg: Segments, axis: np.ndarray, phi: np.ndar
     Pf, sdf, exf = flat_views(state)
     old = Pf.take(f, axis=0)
     pivot = seg.pivot.take(ids, axis=0).take(s, axis=0)
-    cand = pivot[:, None, :] + np.einsum("nkij,nj->nki", Rk.take(s, axis=0), old - pivot)  # (n, K, 3)
+    cand = pivot[:, None, :] + einsum("nkij,nj->nki", Rk.take(s, axis=0), old - pivot)  # (n, K, 3)
     # lower bounds as the iterations would chain them (each step's chord off the last distance known)
     move = np.diff(cand, axis=1, prepend=old[:, None, :])
-    sd = sdf.take(f)[:, None] - np.cumsum(np.sqrt(np.einsum("nkj,nkj->nk", move, move)), axis=1)
+    sd = sdf.take(f)[:, None] - np.cumsum(np.sqrt(einsum("nkj,nkj->nk", move, move)), axis=1)
     near = sd < params.threshold
-    if near.any():
+    if any_true(near):
         sd[near] = collider.signed_distance(cand[near], upper_bound=params.query_bound)
     contact = near & (sd < params.threshold)
     free = np.full(ids.size, K)  # iterations of each segment before its first contact
@@ -296,10 +297,10 @@ def _look_ahead(state: DrapeState, seg: Segments, axis: np.ndarray, phi: np.ndar
     rest_after = np.ceil(phi.take(ids) / params.step).astype(np.int64)  # it hangs straight down after these
     steps = state.segment_steps()
     k = np.minimum(np.minimum(free, rest_after), params.iterations - 1 - steps.take(ids))
-    if not (k > 0).any():
+    if not any_true(k > 0):
         return False
     kp = k.take(s)
-    go = np.flatnonzero(kp > 0)
+    go = true_indices(kp > 0)
     last = kp.take(go) - 1
     rows = f.take(go)
     scatter_rows(Pf, rows, cand[go, last])

@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .fastnp import any_true, true_indices
+
 
 @dataclass
 class Segments:
@@ -45,7 +47,7 @@ class Segments:
         """Particles in segments, in flat (ring-major) order: (n,) flat indices ``i * C + j``, (n,)
         segment ids and (n,) chain keys (computed once per layout)."""
         if self._members is None:
-            idx = np.flatnonzero(self.seg >= 0)
+            idx = true_indices(self.seg >= 0)
             self._members = (idx, self.seg.reshape(-1).take(idx), self.key.reshape(-1).take(idx))
         return self._members
 
@@ -71,7 +73,7 @@ def column_extent(fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
 def find_segments(fixed: np.ndarray, P: np.ndarray) -> Segments:
     """Segments of a grid with fixed mask (R, C) and positions (R, C, 3); needs a fixed particle."""
     R, C = fixed.shape
-    if not fixed.any():
+    if not any_true(fixed):
         raise ValueError("find_segments: the grid has no fixed particle to hang from")
     rows = np.arange(R)[:, None]
     cols = np.arange(C)

@@ -31,6 +31,7 @@ from ..kinematics.twist import exp_so3
 from .collision import Collider
 from .constraints import contacts_too_far, free_edge_stretch, reconstrain
 from .drape import DrapeState, kinematic_pass, kinematic_step
+from .fastnp import any_true, einsum
 from .frame import check_transform, horizontal, invert_transform, transform_points
 from .grid import SkirtGrid
 from .params import DrapeParams
@@ -102,19 +103,19 @@ def lift_columns(state: DrapeState, outward: np.ndarray, collider: Collider,
     for _ in range(int(np.ceil(params.lift_max_deg / params.lift_step_deg))):
         cols = np.nonzero(need)[0]
         old = state.P[1:, cols]
-        new = pivot[cols][None] + np.einsum("cij,rcj->rci", Rm[cols], old - pivot[cols][None])
+        new = pivot[cols][None] + einsum("cij,rcj->rci", Rm[cols], old - pivot[cols][None])
         # query only the particles that may have come within the threshold (lower bounds for the others)
-        sd = state.sd[1:, cols] - np.sqrt(np.einsum("rck,rck->rc", new - old, new - old))
+        sd = state.sd[1:, cols] - np.sqrt(einsum("rck,rck->rc", new - old, new - old))
         near = sd < params.threshold
         exact = np.zeros(sd.shape, dtype=bool)
-        if near.any():
+        if any_true(near):
             sd[near] = collider.signed_distance(new[near], upper_bound=_START_BOUND)
             exact[near] = sd[near] < _START_BOUND
         state.P[1:, cols] = new
         state.sd[1:, cols] = sd
         state.exact[1:, cols] = exact
         need[cols] = (sd < params.threshold).any(axis=0)
-        if not need.any():
+        if not any_true(need):
             break
     state.fixed = state.pinned | (state.sd < params.threshold)
     return lifted
