@@ -27,7 +27,7 @@ import numpy as np
 from .collision import Collider
 from .fastnp import einsum, true_indices
 from .grid import edge_lengths
-from .rows import scatter_rows
+from .rows import RowWriter
 
 _PUSH_BOUND = 0.03  # metres: sweeps never drag a particle deeper than this into the body
 
@@ -227,6 +227,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
         np.asarray(distance, dtype=np.float64)[:, order])
     back = np.argsort(order)
     Xf, lower_f = X.reshape(-1, 3), lower.reshape(-1)  # views (both are C-contiguous and only changed in place)
+    write = RowWriter(Xf)
     push_with_distance = getattr(collider, "push_out_with_distance", None)
     sweeps = 0
     history: list[float] = []  # summed excess stretch per sweep
@@ -245,12 +246,12 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             changed = True
             L = np.sqrt(L2.reshape(-1).take(bad))
             ratio = L * inv_rest.take(bad)
-            excess += float(ratio.sum()) - max_stretch * ratio.size
-            worst = max(worst, float(ratio.max()))
+            excess += float(np.add.reduce(ratio)) - max_stretch * ratio.size  # ratio.sum() without its wrapper
+            worst = max(worst, float(np.maximum.reduce(ratio)))
             f = (relaxation - goal.take(bad) / L)[:, None] * d.reshape(-1, 3).take(bad, axis=0)
             a, b = ra.take(bad), rb.take(bad)  # no particle is in two edges of a group
-            scatter_rows(Xf, a, Xf.take(a, axis=0) + ka.take(bad, axis=0) * f)
-            scatter_rows(Xf, b, Xf.take(b, axis=0) - kb.take(bad, axis=0) * f)
+            write(a, Xf.take(a, axis=0) + ka.take(bad, axis=0) * f)
+            write(b, Xf.take(b, axis=0) - kb.take(bad, axis=0) * f)
         if not changed:
             return X[:, back], sweeps - 1
         if momentum and X_last is not None and worst > momentum_above:
@@ -264,7 +265,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
             if far.size:
                 nf, rf = n.reshape(-1), reach.reshape(-1)
                 r_far = rf.take(far)
-                scatter_rows(Xf, far, X0.reshape(-1, 3).take(far, axis=0)
+                write(far, X0.reshape(-1, 3).take(far, axis=0)
                              + D.reshape(-1, 3).take(far, axis=0) * (r_far / nf.take(far))[:, None])
                 nf[far] = r_far
             lower -= n
@@ -276,7 +277,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 else:
                     pushed = collider.push_out(Xf.take(check, axis=0), margin, passes=1, upper_bound=bound)
                     lower_f[check] = margin  # pushed ones sit at the margin, the others are farther
-                scatter_rows(Xf, check, pushed)
+                write(check, pushed)
         history.append(excess)
         worsts.append(worst)
         if w_stall is not None and (_stalled(worsts, stall) or _stalled(history, stall)

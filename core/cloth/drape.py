@@ -260,7 +260,7 @@ def kinematic_pass(state: DrapeState, collider: Collider, params: DrapeParams) -
         state.touched_last, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
         state.fixed |= touch
         steps[angle > 0] += 1
-    state.iterations = int(steps.max())
+    state.iterations = int(np.maximum.reduce(steps))
     return True
 
 

@@ -39,4 +39,4 @@ def all_true(mask: np.ndarray) -> bool:
 
 def true_indices(mask: np.ndarray) -> np.ndarray:
     """``np.flatnonzero(mask)``: (n,) indices of the true elements of ``mask`` flattened (C order)."""
-    return mask.reshape(-1).nonzero()[0]
+    return (mask if mask.ndim == 1 else mask.reshape(-1)).nonzero()[0]

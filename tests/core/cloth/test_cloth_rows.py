@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from drapecap.core.cloth.rows import scatter_rows
+from drapecap.core.cloth.rows import RowWriter, scatter_rows
 
 
 class TestScatterRows:
@@ -31,3 +31,17 @@ class TestScatterRows:
         dst = np.zeros((6, 6))[:, :3]
         with pytest.raises(ValueError, match="C-contiguous"):
             scatter_rows(dst, np.array([0]), np.ones((1, 3)))
+
+
+class TestRowWriter:
+    def test_many_scatters_into_one_array(self):
+        dst = np.zeros((5, 3))
+        write = RowWriter(dst)
+        write(np.array([4, 1]), np.array([[1.0, 2, 3], [4, 5, 6]]))
+        write(np.array([0]), np.array([[7, 8, 9]]))  # integers: converted
+        write(np.array([2]), np.arange(6.0).reshape(1, 6)[:, ::2])  # strided: copied
+        assert dst.tolist() == [[7, 8, 9], [4, 5, 6], [0, 2, 4], [0, 0, 0], [1, 2, 3]]
+
+    def test_rejects_a_non_contiguous_destination(self):
+        with pytest.raises(ValueError, match="C-contiguous"):
+            RowWriter(np.zeros((6, 6))[:, :3])
