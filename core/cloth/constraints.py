@@ -266,7 +266,7 @@ def reconstrain(P: np.ndarray, weights: np.ndarray, rest_vertical: np.ndarray,
                 nf, rf = n.reshape(-1), reach.reshape(-1)
                 r_far = rf.take(far)
                 write(far, X0.reshape(-1, 3).take(far, axis=0)
-                             + D.reshape(-1, 3).take(far, axis=0) * (r_far / nf.take(far))[:, None])
+                      + D.reshape(-1, 3).take(far, axis=0) * (r_far / nf.take(far))[:, None])
                 nf[far] = r_far
             lower -= n
             check = true_indices(lower < margin)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .collision import Collider
-from .fastnp import all_true, any_true, einsum, true_indices
+from .fastnp import all_true, any_true, count, einsum, true_indices
 from .params import DrapeParams
 from .rows import scatter_rows
 from .segments import Segments, find_segments
@@ -271,7 +271,7 @@ def _look_ahead(state: DrapeState, seg: Segments, axis: np.ndarray, phi: np.ndar
     ``_AHEAD_POINTS`` particles move (the first iterations, where most segments touch at once)."""
     flat_all, s_all, _ = seg.members()
     sel = live.take(s_all)
-    n = int(np.count_nonzero(sel))
+    n = count(sel)
     if not n or 2 * n > _AHEAD_POINTS:
         return False
     K = min(_AHEAD_STEPS, _AHEAD_POINTS // n)
