@@ -216,12 +216,13 @@ def kinematic_step(state: DrapeState, collider: Collider, params: DrapeParams) -
     nothing moved (all fixed or at rest)."""
     seg = current_segments(state)
     axis, angle = swing_axes(seg, params.step, params.up)
-    if not any_true(angle > 0):
+    moving = angle > 0
+    if not any_true(moving):
         return False
     _, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
     state.fixed |= touch
     state.iterations += 1
-    state.segment_steps()[angle > 0] = state.iterations
+    state.segment_steps()[moving] = state.iterations
     return True
 
 
@@ -256,10 +257,11 @@ def kinematic_pass(state: DrapeState, collider: Collider, params: DrapeParams) -
         axis, phi, rest = _swing(seg, params.up)
         live = ~rest & (steps < params.iterations)
     angle = np.where(live, np.minimum(params.step, phi), 0.0)
-    if any_true(angle > 0):
+    moving = angle > 0
+    if any_true(moving):
         state.touched_last, touch = rotate_with_contact(state, seg, axis, angle, collider, params)
         state.fixed |= touch
-        steps[angle > 0] += 1
+        steps[moving] += 1
     state.iterations = int(np.maximum.reduce(steps))
     return True
 
