@@ -37,8 +37,7 @@ def print_table(rows: dict[str, dict], stages: bool = True) -> None:
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for name, r in rows.items():
-        cells = [name, str(r["frames"])] + [f"{r.get(c + '_mean', np.nan):.2f} / {r.get(c + '_p95', np.nan):.2f}"
-                                          for c in COLUMNS] + \
+        cells = [name, str(r["frames"])] + [f"{r[c + '_mean']:.2f} / {r[c + '_p95']:.2f}" for c in COLUMNS] + \
                 [f"{int(r['lost_frames'])}", f"{r.get('iou', float('nan')):.3f}", f"{r['t_total']:.2f}"]
         if stages:
             cells += [f"{r.get('t_' + s, float('nan')):.3f}" for s in STAGES[:-1]]
