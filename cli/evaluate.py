@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 COLUMNS = ("knee_flexion", "hip_flexion", "hip_abduction", "hip_internal_rotation", "ankle_dorsiflexion",
-           "ankle_inversion")
+           "ankle_adduction", "ankle_inversion")
 STAGES = ("read", "segment", "silhouette", "correspond", "solve", "drape", "total")
 
 

@@ -138,7 +138,7 @@ def chain_angle_table(subject, poses: np.ndarray) -> dict[str, np.ndarray]:
 
     pelvis_x/y/z are the posed head of the pelvis bone (metres), yaw/tilt/list its world rotation from
     the rest pose (the rig is assumed to face -Y at rest). Columns the chain has no DoF for (knee
-    adduction / internal rotation, ankle adduction) are NaN.
+    adduction / internal rotation) are NaN.
     """
     out = {c: np.full(len(poses), np.nan) for c in ANGLE_COLUMNS}
     out.update(chain_angles_deg(subject, poses))

@@ -2,7 +2,7 @@
 
 Joints are named after the roles (:data:`.roles.ROLES`), so every rig gives the same chain layout:
 ``pelvis`` (root, free 6-DoF motion about its head), ``thigh.L/R`` (hip, 3 DoF), ``shin.L/R`` (knee,
-1 DoF), ``foot.L/R`` (ankle, 2 DoF). Joint positions are the bones' rest heads (world, metres).
+1 DoF), ``foot.L/R`` (ankle, 3 DoF). Joint positions are the bones' rest heads (world, metres).
 
 Anatomical frame (world unit vectors of the rest pose, per leg; never the bones' local axes)::
 
@@ -19,7 +19,8 @@ both legs (the sign is chosen by testing which way the distal point moves):
              at least 3 deg in a plane within 30 deg of sagittal, else L orthogonalised against S.
              Limits: the anatomical angle (rest bend + angle) in 0 .. 150 deg.
     ankle  0 flexion   about h orthogonalised against f (+: dorsiflexion, toes up)   -45 .. 45 deg
-           1 inversion about +-f       (+: the sole turns medially)      -45 .. 45 deg
+           1 adduction about +-(f x h) (+: toes turn in, towards the midline)  -45 .. 45 deg
+           2 inversion about +-f       (+: the sole turns medially)      -45 .. 45 deg
 
 The product of exponentials ``G = G_parent exp(a1 xi1) exp(a2 xi2) ...`` is an intrinsic Davenport
 rotation sequence about (flexion, floating, long) axes, so angles are recovered from bone
@@ -45,16 +46,16 @@ from .frame import BodyFrame, body_frame, toe_point
 from .roles import ROLES, SIDES, find_roles
 
 DOF_NAMES: dict[str, tuple[str, ...]] = {"thigh": ("flexion", "abduction", "rotation"), "shin": ("flexion",),
-                                         "foot": ("flexion", "inversion")}
+                                         "foot": ("flexion", "adduction", "inversion")}
 LIMITS_DEG: dict[str, tuple[tuple[float, float], ...]] = {
     "thigh": ((-30.0, 120.0), (-30.0, 45.0), (-45.0, 45.0)),
     "shin": ((0.0, 150.0),),  # anatomical (rest bend included)
-    "foot": ((-45.0, 45.0), (-45.0, 45.0)),
+    "foot": ((-45.0, 45.0), (-45.0, 45.0), (-45.0, 45.0)),
 }
 KNEE_MIN_BEND_DEG = 3.0
 KNEE_MAX_PLANE_DEG = 30.0
 # which of the three Davenport axes (flexion, floating, long) are DoFs
-_DOF_SLOTS = {"thigh": (0, 1, 2), "shin": (0,), "foot": (0, 2)}
+_DOF_SLOTS = {"thigh": (0, 1, 2), "shin": (0,), "foot": (0, 1, 2)}
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -160,10 +161,12 @@ def _joint_frames(arm: ArmatureData, roles: Mapping[str, str], frame: BodyFrame
         k3 = _ortho(S, h)
         frames[f"shin.{s}"] = np.array([h, np.cross(k3, h), k3])
         bend[s] = float(np.arctan2(np.cross(T, S) @ h, T @ S))
-        # ankle: dorsiflexion (toes up) about the hinge orthogonalised against the foot, inversion about the foot
+        # ankle: dorsiflexion (toes up) about the hinge orthogonalised against the foot, adduction (toes in) about
+        # the floating axis, inversion about the foot
         fa1 = _oriented(_ortho(h, f), f, frame.up)
         fa3 = _oriented(f, -frame.up, -out)
-        frames[f"foot.{s}"] = np.array([fa1, np.cross(fa3, fa1), fa3])
+        fa2 = _oriented(np.cross(fa3, fa1), f, -out)  # + adduction: toes in
+        frames[f"foot.{s}"] = np.array([fa1, fa2, fa3])
     for role, F in frames.items():
         dofs[role] = F[list(_DOF_SLOTS[role.split(".")[0]])]
     return frames, dofs, bend

@@ -25,7 +25,7 @@ from ..cloth import Wind
 from . import views
 from .consistent_masks import temporal_vote
 from .model import BodyModel, PosedModel
-from .pelvis_tilt import hip_dofs, tilt_dofs, tilted
+from .pelvis_tilt import ankle_dofs, hip_dofs, tilt_dofs, tilted
 from .skirt_model import ClothState
 from .result import FrameResult
 from .settings import TrackerSettings
@@ -78,20 +78,39 @@ def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
 
 
 def tracking_prior(model: BodyModel, settings: TrackerSettings, pull: np.ndarray) -> TemporalPrior | None:
-    """The temporal prior towards ``pull`` ((P,) pose); with a skirt, the hips' long-axis rotations are also
-    pulled towards the rest pose by ``settings.hip_rotation_neutral_weight`` (the two quadratic pulls combined
-    into one: weights summed, target their weighted mean). Under a skirt a hidden thigh's rotation is seen only
-    through the knee's bend, and a small spurious bend lets it wander to its limit; None without any weight."""
+    """The temporal prior towards ``pull`` ((P,) pose) with two neutral pulls towards the rest pose folded in
+    (each quadratic pull combined with the temporal one: weights summed, target their weighted mean); None
+    without any weight.
+
+    - The hips' long-axis rotations, by ``settings.hip_rotation_neutral_weight``: under a skirt a hidden thigh's
+      rotation is seen only through the knee's bend, and a small spurious bend lets it wander to its limit; with
+      the knee straight it is traded against the ankle's adduction (below), skirt or not.
+    - The ankles' adduction (toes in / out), by ``settings.ankle_adduction_neutral_weight`` divided by
+      ``1 + (predicted angle / ankle_adduction_neutral_scale_deg)^2`` (a clearly turned foot is pulled less): with
+      the knee straight, turning the foot and turning the whole leg about its long axis draw the same outline.
+    """
     weights = prior_weights(model, settings)
     pose = pull.copy()
-    if model.skirt is not None and settings.hip_rotation_neutral_weight > 0:
+    if settings.hip_rotation_neutral_weight > 0:
         idx = hip_dofs(model.chain, 2)
-        total = weights[idx] + settings.hip_rotation_neutral_weight
-        pose[idx] = weights[idx] * pull[idx] / total  # the rest pose's angle is 0
-        weights[idx] = total
+        _pull_to_rest(pose, weights, idx, np.full(len(idx), settings.hip_rotation_neutral_weight))
+    if settings.ankle_adduction_neutral_weight > 0:
+        idx = ankle_dofs(model.chain, 1)
+        neutral = np.full(len(idx), settings.ankle_adduction_neutral_weight)
+        if settings.ankle_adduction_neutral_scale_deg > 0:
+            neutral /= 1.0 + (np.degrees(pull[idx]) / settings.ankle_adduction_neutral_scale_deg) ** 2
+        _pull_to_rest(pose, weights, idx, neutral)
     if not np.any(weights > 0):
         return None
     return TemporalPrior(pose=pose, weights=weights, tilt=upright_prior(model, settings))
+
+
+def _pull_to_rest(pose: np.ndarray, weights: np.ndarray, idx: list[int], neutral: np.ndarray) -> None:
+    """Fold a pull of weight ``neutral`` (len(idx),) towards 0 (the rest pose's angle) into the quadratic pull
+    ``weights (x - pose)^2`` at ``idx``, in place: ``w (x - p)^2 + n x^2 = (w + n) (x - w p / (w + n))^2 + const``."""
+    total = weights[idx] + neutral
+    pose[idx] = weights[idx] * pose[idx] / total
+    weights[idx] = total
 
 
 def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None],

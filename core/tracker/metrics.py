@@ -17,6 +17,7 @@ for _side in ("L", "R"):
         f"hip_internal_rotation_{_side}": (f"thigh.{_side}", "rotation"),
         f"ankle_dorsiflexion_{_side}": (f"foot.{_side}", "flexion"),
         f"ankle_inversion_{_side}": (f"foot.{_side}", "inversion"),
+        f"ankle_adduction_{_side}": (f"foot.{_side}", "adduction"),
     })
 LOST_KNEE_ERROR_DEG = 10.0
 

@@ -22,6 +22,21 @@ def hip_dofs(chain: KinematicChain, slot: int) -> list[int]:
             if j.parent == root and len(j.axes) == 3]
 
 
+def ankle_dofs(chain: KinematicChain, slot: int) -> list[int]:
+    """Pose-vector indices of DoF ``slot`` of each ankle: three-DoF joints below a hip's one-DoF child (the knee;
+    core.rig.subject_chain: 0 flexion, 1 adduction, 2 inversion)."""
+    names = [j.name for j in chain.joints]
+    root = chain.names[0]
+    out = []
+    for i, j in enumerate(chain.joints):
+        if len(j.axes) != 3 or j.parent is None or j.parent == root:
+            continue
+        knee = chain.joints[names.index(j.parent)]
+        if len(knee.axes) == 1 and knee.parent is not None and chain.joints[names.index(knee.parent)].parent == root:
+            out.append(6 + int(np.flatnonzero(chain.dof_joint == i)[slot]))
+    return out
+
+
 def tilt_dofs(chain: KinematicChain) -> tuple[np.ndarray, list[int], list[float]] | None:
     """(rest world axis (3,), the hips' flexion DoF indices, their signs along that axis) or None.
 

@@ -28,10 +28,19 @@ class TrackerSettings:
             distances in pixels.
         neutral_weight: on the first frame (no history) a pull of the joint angles towards the rest pose,
             px^2 per rad^2, so that what the silhouettes cannot show stays anatomically neutral.
-        hip_rotation_neutral_weight: with a skirt, on every frame a pull of the hips' rotations about the
-            thighs' long axes towards the rest pose, px^2 per rad^2 (core.tracker.frame.tracking_prior): the
-            skirt hides the thighs, and a spurious knee bend let the standing leg's rotation run to its limit
-            (dance 240 frames: 18 lost frames without, none with 1000; 300: one).
+        hip_rotation_neutral_weight: on every frame a pull of the hips' rotations about the thighs' long axes
+            towards the rest pose, px^2 per rad^2 (core.tracker.frame.tracking_prior): a skirt hides the
+            thighs, and a spurious knee bend let the standing leg's rotation run to its limit (dance 240
+            frames: 18 lost frames without, none with 1000; 300: one); without a skirt, the straight leg's
+            rotation and the foot's adduction traded against each other (skirt take tracked without the cloth
+            model, walk 240 frames: hip rotation error 2.90 deg before the adduction DoF, 5.80 with it and
+            this pull only under a skirt, 3.98 with it always).
+        ankle_adduction_neutral_weight, ankle_adduction_neutral_scale_deg: on every frame a pull of the ankles'
+            adduction (toes in / out) towards the rest pose, px^2 per rad^2, divided by
+            ``1 + (predicted angle / scale)^2`` so that a clearly turned foot is pulled less (scale 0: not
+            robust). With the knee straight a foot's turn and the leg's rotation draw the same outline; without
+            the pull the pair drifted against each other (knee-up, 240 frames: hip rotation error 0.99 deg
+            without the adduction DoF, 3.12 with it and no pull, 1.62 with 3000 / 10 deg).
         start_min_frames, start_max_frames, start_margin: without a start pose the automatic first-frame
             guesses are tracked side by side until, after at least ``start_min_frames`` frames, one's mean
             silhouette error is lower by ``start_margin`` than the other's, or for ``start_max_frames``
@@ -137,6 +146,8 @@ class TrackerSettings:
     prior_root_weight: float = 10.0
     neutral_weight: float = 50.0
     hip_rotation_neutral_weight: float = 1000.0
+    ankle_adduction_neutral_weight: float = 3000.0
+    ankle_adduction_neutral_scale_deg: float = 10.0
     start_min_frames: int = 3
     start_max_frames: int = 20
     start_margin: float = 0.02

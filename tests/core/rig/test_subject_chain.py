@@ -42,8 +42,8 @@ class TestBuildSubjectChain:
     def test_layout(self, scheme_rig):
         sub = build_subject_chain(scheme_rig("mixamo")[0])
         assert sub.chain.names == ["pelvis", "thigh.L", "shin.L", "foot.L", "thigh.R", "shin.R", "foot.R"]
-        assert sub.chain.layout.size == 6 + 2 * (3 + 1 + 2)
-        assert sub.angle_index("shin.R", "flexion") == sub.chain.layout.index("shin.R:0") == 6 + 6 + 3
+        assert sub.chain.layout.size == 6 + 2 * (3 + 1 + 3)
+        assert sub.angle_index("shin.R", "flexion") == sub.chain.layout.index("shin.R:0") == 6 + 7 + 3
         with pytest.raises(RigError, match="joint 'shin.L' has no DoF 'rotation'"):
             sub.angle_index("shin.L", "rotation")
 
@@ -147,6 +147,8 @@ class TestSigns:
         assert out * move("thigh", "rotation", knee + [0, -0.1, 0])[0] < -0.01  # front of the thigh turns medially
         assert move("shin", "flexion", ankle)[1] > 0.05  # ankle backward
         assert move("foot", "flexion", toe)[2] > 0.01  # toes up (dorsiflexion)
+        assert out * move("foot", "adduction", toe)[0] < -0.01  # toes turn in
+        assert abs(move("foot", "adduction", toe)[2]) < 1e-3  # about a near-vertical axis: toes stay level
         assert out * move("foot", "inversion", ankle + [0, 0, -0.05])[0] < -0.005  # sole turns medially
 
     def test_limits_degrees(self, sub):
@@ -155,7 +157,8 @@ class TestSigns:
         assert lim[i("thigh.L", "flexion") - 6].tolist() == pytest.approx(LIMITS_DEG["thigh"][0])
         assert lim[i("thigh.R", "abduction") - 6].tolist() == pytest.approx(LIMITS_DEG["thigh"][1])
         assert lim[i("thigh.R", "rotation") - 6].tolist() == pytest.approx(LIMITS_DEG["thigh"][2])
-        assert lim[i("foot.L", "inversion") - 6].tolist() == pytest.approx(LIMITS_DEG["foot"][1])
+        assert lim[i("foot.L", "adduction") - 6].tolist() == pytest.approx(LIMITS_DEG["foot"][1])
+        assert lim[i("foot.R", "inversion") - 6].tolist() == pytest.approx(LIMITS_DEG["foot"][2])
         bend = np.degrees(sub.knee_rest_bend["L"])
         assert lim[i("shin.L", "flexion") - 6].tolist() == pytest.approx([-bend, 150 - bend])
 
@@ -179,10 +182,11 @@ class TestClinicalAngles:
                 for (role, dof), col in {("thigh", "flexion"): "hip_flexion", ("thigh", "abduction"): "hip_abduction",
                                          ("thigh", "rotation"): "hip_internal_rotation", ("shin", "flexion"): "knee_flexion",
                                          ("foot", "flexion"): "ankle_dorsiflexion",
+                                         ("foot", "adduction"): "ankle_adduction",
                                          ("foot", "inversion"): "ankle_inversion"}.items():
                     assert clin[f"{col}_{side}"] == pytest.approx(np.degrees(x[sub.angle_index(f"{role}.{side}", dof)]),
                                                                   abs=1e-9)
-                for col in ("knee_adduction", "knee_internal_rotation", "ankle_adduction"):
+                for col in ("knee_adduction", "knee_internal_rotation"):
                     assert clin[f"{col}_{side}"] == pytest.approx(0.0, abs=1e-9)
             head = sub.chain.forward(x).joint_positions[0]
             assert [clin["pelvis_x"], clin["pelvis_y"], clin["pelvis_z"]] == pytest.approx(head.tolist(), abs=1e-12)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from drapecap.core.camera import Camera, look_at
+from drapecap.core.kinematics.chain import KinematicChain
 from drapecap.core.kinematics.skinning import Skin
 from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.tracker.model import BodyModel
@@ -32,8 +33,10 @@ def tube(a, b, r, rings=10, cols=16):
     return V, np.array(F)
 
 
-def capsule_model() -> BodyModel:
-    chain, segments = lower_body()
+def capsule_model(chain: KinematicChain | None = None) -> BodyModel:
+    """The capsule legs of ``lower_body()``, on ``chain`` when given (the same joints, other DoFs)."""
+    default, segments = lower_body()
+    chain = chain or default
     Vs, Fs, W = [], [], []
     offset = 0
     for name, (a, b, r) in segments.items():

@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.tracker.frame import StageTimer, plate_differences, prior_weights, segment_all, tracking_prior
 from drapecap.core.tracker.settings import TrackerSettings
 
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras
+from .test_pelvis_tilt import three_dof_ankles
 from .test_skirt_tracking import skirted
 
 
@@ -74,11 +76,27 @@ class TestTrackingPrior:
         assert prior.pose[9] == 0.5 and prior.weights[9] == 10.0  # the knee keeps its temporal pull only
         assert pull[8] == 0.3  # the caller's pose is not changed
 
-    def test_only_with_a_skirt(self):
-        model = capsule_model()  # thighs in view: no neutral pull
-        pull = np.full(model.chain.layout.size, 0.3)
-        prior = tracking_prior(model, TrackerSettings(hip_rotation_neutral_weight=30.0), pull)
-        np.testing.assert_array_equal(prior.pose, pull)
+    def test_with_or_without_a_skirt(self):
+        pull = np.full(capsule_model().chain.layout.size, 0.3)
+        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=30.0)
+        bare, dressed = (tracking_prior(m, settings, pull) for m in (capsule_model(), skirted(capsule_model())))
+        np.testing.assert_array_equal(bare.pose, dressed.pose)
+        np.testing.assert_array_equal(bare.weights, dressed.weights)
+        assert bare.pose[8] == pytest.approx(0.075)
+
+    @pytest.mark.parametrize("scale, neutral_at_10_deg", [(10.0, 15.0), (0.0, 30.0)])
+    def test_the_ankles_adduction_pull_is_weaker_for_a_turned_foot(self, scale, neutral_at_10_deg):
+        model = capsule_model(three_dof_ankles(lower_body()[0]))  # ankles' adduction: DoFs 11 and 18
+        pull = np.zeros(model.chain.layout.size)
+        pull[18], pull[17] = np.radians(10.0), 0.2
+        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=0.0,
+                                   ankle_adduction_neutral_weight=30.0, ankle_adduction_neutral_scale_deg=scale)
+        prior = tracking_prior(model, settings, pull)
+        # a turn of 10 deg at scale 10 halves the pull: 10 (x - p)^2 + 15 x^2 = 25 (x - 10 p / 25)^2 + const
+        assert prior.weights[18] == pytest.approx(10.0 + neutral_at_10_deg)
+        assert prior.pose[18] == pytest.approx(10.0 * np.radians(10.0) / (10.0 + neutral_at_10_deg))
+        assert prior.weights[11] == 40.0 and prior.pose[11] == 0.0  # a foot predicted straight: the full pull
+        assert prior.pose[17] == 0.2 and prior.weights[17] == 10.0  # the ankle's flexion keeps its temporal pull
 
     def test_no_weight_at_all_is_no_prior(self):
         model = capsule_model()

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
+from drapecap.core.kinematics.chain import KinematicChain
 from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.kinematics.twist import log_so3
-from drapecap.core.tracker.pelvis_tilt import hip_dofs, tilt_dofs, tilted
+from drapecap.core.tracker.pelvis_tilt import ankle_dofs, hip_dofs, tilt_dofs, tilted
 
 
 @pytest.fixture
@@ -29,6 +32,23 @@ class TestHipDofs:
         assert hip_dofs(chain, 0) == [6, 12]
         assert hip_dofs(chain, 2) == [8, 14]
         assert [chain.layout.names[i] for i in hip_dofs(chain, 2)] == ["thigh.L:2", "thigh.R:2"]
+
+
+def three_dof_ankles(chain: KinematicChain) -> KinematicChain:
+    """``chain`` with the feet turning about the world axes X, Y, Z (the subject chain's three ankle DoFs)."""
+    return KinematicChain([replace(j, axes=np.eye(3), limits=None) if j.name.startswith("foot") else j
+                           for j in chain.joints])
+
+
+class TestAnkleDofs:
+    def test_the_middle_dof_of_each_three_dof_ankle(self, chain):
+        feet = three_dof_ankles(chain)
+        assert ankle_dofs(feet, 1) == [11, 18]
+        assert [feet.layout.names[i] for i in ankle_dofs(feet, 1)] == ["foot.L:1", "foot.R:1"]
+        assert ankle_dofs(feet, 0) == [10, 17]
+
+    def test_two_dof_ankles_are_not_matched(self, chain):
+        assert ankle_dofs(chain, 1) == []
 
 
 class TestTiltDofs:
