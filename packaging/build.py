@@ -17,7 +17,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 # Never in a zip: development-only folders and files, caches, build output.
 FORBIDDEN_TOP = ("tests/", "bench/", "sample_scenes/", "docs/", "packaging/", "out/", "build/", "dist/",
-                 ".git/", ".ci/", ".cache/", "Makefile", "pytest.ini", "requirements.txt")
+                 ".git", ".ci/", ".cache/", "Makefile", "pytest.ini", "requirements.txt")
 FORBIDDEN_ANYWHERE = ("__pycache__/", ".venv")
 FORBIDDEN_SUFFIXES = (".pyc", ".blend1", ".zip")
 
