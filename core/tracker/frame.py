@@ -82,24 +82,25 @@ def tracking_prior(model: BodyModel, settings: TrackerSettings, pull: np.ndarray
     (each quadratic pull combined with the temporal one: weights summed, target their weighted mean); None
     without any weight.
 
-    - The hips' long-axis rotations, by ``settings.hip_rotation_neutral_weight``: under a skirt a hidden thigh's
-      rotation is seen only through the knee's bend, and a small spurious bend lets it wander to its limit; with
-      the knee straight it is traded against the ankle's adduction (below), skirt or not.
+    - The hips' long-axis rotations, by ``settings.hip_rotation_neutral_weight``, with a skirt or ankles that can
+      turn the toes: under a skirt a hidden thigh's rotation is seen only through the knee's bend, and a small
+      spurious bend lets it wander to its limit; with the knee straight it is traded against the ankle's
+      adduction (below), skirt or not.
     - The ankles' adduction (toes in / out), by ``settings.ankle_adduction_neutral_weight`` divided by
       ``1 + (predicted angle / ankle_adduction_neutral_scale_deg)^2`` (a clearly turned foot is pulled less): with
       the knee straight, turning the foot and turning the whole leg about its long axis draw the same outline.
     """
     weights = prior_weights(model, settings)
     pose = pull.copy()
-    if settings.hip_rotation_neutral_weight > 0:
+    adduction = ankle_dofs(model.chain, 1)
+    if settings.hip_rotation_neutral_weight > 0 and (model.skirt is not None or adduction):
         idx = hip_dofs(model.chain, 2)
         _pull_to_rest(pose, weights, idx, np.full(len(idx), settings.hip_rotation_neutral_weight))
-    if settings.ankle_adduction_neutral_weight > 0:
-        idx = ankle_dofs(model.chain, 1)
-        neutral = np.full(len(idx), settings.ankle_adduction_neutral_weight)
+    if settings.ankle_adduction_neutral_weight > 0 and adduction:
+        neutral = np.full(len(adduction), settings.ankle_adduction_neutral_weight)
         if settings.ankle_adduction_neutral_scale_deg > 0:
-            neutral /= 1.0 + (np.degrees(pull[idx]) / settings.ankle_adduction_neutral_scale_deg) ** 2
-        _pull_to_rest(pose, weights, idx, neutral)
+            neutral /= 1.0 + (np.degrees(pull[adduction]) / settings.ankle_adduction_neutral_scale_deg) ** 2
+        _pull_to_rest(pose, weights, adduction, neutral)
     if not np.any(weights > 0):
         return None
     return TemporalPrior(pose=pose, weights=weights, tilt=upright_prior(model, settings))

@@ -29,12 +29,13 @@ class TrackerSettings:
         neutral_weight: on the first frame (no history) a pull of the joint angles towards the rest pose,
             px^2 per rad^2, so that what the silhouettes cannot show stays anatomically neutral.
         hip_rotation_neutral_weight: on every frame a pull of the hips' rotations about the thighs' long axes
-            towards the rest pose, px^2 per rad^2 (core.tracker.frame.tracking_prior): a skirt hides the
-            thighs, and a spurious knee bend let the standing leg's rotation run to its limit (dance 240
-            frames: 18 lost frames without, none with 1000; 300: one); without a skirt, the straight leg's
-            rotation and the foot's adduction traded against each other (skirt take tracked without the cloth
-            model, walk 240 frames: hip rotation error 2.90 deg before the adduction DoF, 5.80 with it and
-            this pull only under a skirt, 3.98 with it always).
+            towards the rest pose, px^2 per rad^2 (core.tracker.frame.tracking_prior), with a skirt or with
+            ankles that have an adduction DoF: a skirt hides the thighs, and a spurious knee bend let the
+            standing leg's rotation run to its limit (dance 240 frames: 18 lost frames without, none with
+            1000; 300: one); without a skirt, the straight leg's rotation and the foot's adduction traded
+            against each other (skirt take tracked without the cloth model, walk 240 frames: hip rotation
+            error 2.90 deg before the adduction DoF, 5.80 with it and this pull only under a skirt, 3.98 with
+            it; a subject without a skirt, CMU 131_03, 240 frames: 1.73 and 1.52).
         ankle_adduction_neutral_weight, ankle_adduction_neutral_scale_deg: on every frame a pull of the ankles'
             adduction (toes in / out) towards the rest pose, px^2 per rad^2, divided by
             ``1 + (predicted angle / scale)^2`` so that a clearly turned foot is pulled less (scale 0: not

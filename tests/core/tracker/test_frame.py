@@ -76,13 +76,22 @@ class TestTrackingPrior:
         assert prior.pose[9] == 0.5 and prior.weights[9] == 10.0  # the knee keeps its temporal pull only
         assert pull[8] == 0.3  # the caller's pose is not changed
 
-    def test_with_or_without_a_skirt(self):
-        pull = np.full(capsule_model().chain.layout.size, 0.3)
-        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=30.0)
-        bare, dressed = (tracking_prior(m, settings, pull) for m in (capsule_model(), skirted(capsule_model())))
+    def test_with_a_skirt_or_ankles_that_turn_the_toes(self):
+        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=30.0,
+                                   ankle_adduction_neutral_weight=0.0)
+        turning = three_dof_ankles(lower_body()[0])
+        pull = np.full(turning.layout.size, 0.3)
+        bare, dressed = (tracking_prior(m, settings, pull) for m in (capsule_model(turning),
+                                                                       skirted(capsule_model(turning))))
         np.testing.assert_array_equal(bare.pose, dressed.pose)
         np.testing.assert_array_equal(bare.weights, dressed.weights)
-        assert bare.pose[8] == pytest.approx(0.075)
+        assert bare.pose[8] == pytest.approx(0.075) and bare.weights[8] == 40.0
+
+    def test_not_without_a_skirt_on_ankles_that_cannot_turn_the_toes(self):
+        model = capsule_model()  # thighs in view, feet without adduction: nothing to trade the hip's rotation with
+        pull = np.full(model.chain.layout.size, 0.3)
+        prior = tracking_prior(model, TrackerSettings(hip_rotation_neutral_weight=30.0), pull)
+        np.testing.assert_array_equal(prior.pose, pull)
 
     @pytest.mark.parametrize("scale, neutral_at_10_deg", [(10.0, 15.0), (0.0, 30.0)])
     def test_the_ankles_adduction_pull_is_weaker_for_a_turned_foot(self, scale, neutral_at_10_deg):
