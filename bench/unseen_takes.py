@@ -1,4 +1,4 @@
-"""Generate two takes of bodies, skirts and motions that no test or tuning run uses (for re-measuring the
+"""Generate takes of bodies, skirts and motions that no test or tuning run uses (for re-measuring the
 must-show figures on unseen data), then track them with ``bench_tracker.py --takes``.
 
     .venv/bin/python bench/unseen_takes.py [--cache ~/.cache/drapecap-bench] [--frames 240]
@@ -7,8 +7,10 @@ tall: 1.84 m, long legs, a long wide skirt (16 x 40 mesh), CMU 131_03 (real moca
 skirt (12 x 56 mesh), Xia "strutting" (real mocap); both with four cameras on the paper's ring. heavy: 1.72 m,
 wide hips and thick thighs, a knee-length skirt (14 x 48 mesh), CMU 131_01 (real mocap), seen by the "high"
 layout (cameras 2.2-2.6 m up looking down, irregular azimuths, unequal lenses, about twice the ring's lens
-distortion). 640x480, lens distortion. The BVH files are read from ../shared/data/mocap beside the checkout (not
-copied into the project).
+distortion). Added in session 17, two subjects bent forward (the truth's pelvis tilted 30 deg): mid, 1.66 m in an
+18 x 36 skirt, Xia "old" (95 frames) on the ring; slim, 1.76 m in a 14 x 44 skirt, Xia "angry" (a high-stepping stomp,
+70 frames) on the high layout and on the ring. 640x480, lens distortion. The BVH files are read from
+../shared/data/mocap beside the checkout (not copied into the project).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ MOCAP = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "mocap"
 
 
 def unseen_settings(frames: int) -> dict:
-    """Take name -> TakeSettings of the two unseen takes."""
+    """Take name -> TakeSettings of the unseen takes."""
     from drapecap.sample_scenes.anthropometry import Anthropometry, SkirtSpec
     from drapecap.sample_scenes.generate import TakeSettings
 
@@ -33,7 +35,22 @@ def unseen_settings(frames: int) -> dict:
     heavy = Anthropometry(height=1.72, hip_width=0.38, thigh_length=0.43, shank_length=0.42, ankle_height=0.08,
                           foot_length=0.26, waist_girth=0.86, hip_girth=1.12, thigh_girth=0.66, knee_girth=0.41,
                           calf_girth=0.39, ankle_girth=0.24)
+    mid = Anthropometry(height=1.66, hip_width=0.34, thigh_length=0.41, shank_length=0.40, ankle_height=0.075,
+                        foot_length=0.25, waist_girth=0.74, hip_girth=1.00, thigh_girth=0.57, knee_girth=0.37,
+                        calf_girth=0.35, ankle_girth=0.22)
+    slim = Anthropometry(height=1.76, hip_width=0.33, thigh_length=0.45, shank_length=0.45, ankle_height=0.08,
+                         foot_length=0.26, waist_girth=0.70, hip_girth=0.92, thigh_girth=0.50, knee_girth=0.35,
+                         calf_girth=0.33, ankle_girth=0.21)
+    slim_skirt = SkirtSpec(waist_circumference=0.74, hem_circumference=1.50, length=0.50, rings=14, columns=44)
+    angry = f"bvh:{MOCAP / 'xia_angry_13_000.bvh'}"
     return {
+        f"unseen_mid_old_{frames}f": TakeSettings(
+            motion=f"bvh:{MOCAP / 'xia_old_13_000.bvh'}", frames=frames, distortion=True, body=mid,
+            skirt_spec=SkirtSpec(waist_circumference=0.78, hem_circumference=1.60, length=0.58, rings=18, columns=36)),
+        f"unseen_slim_angry_high_{frames}f": TakeSettings(motion=angry, frames=frames, distortion=True, layout="high",
+                                                          body=slim, skirt_spec=slim_skirt),
+        f"unseen_slim_angry_ring_{frames}f": TakeSettings(motion=angry, frames=frames, distortion=True, body=slim,
+                                                          skirt_spec=slim_skirt),
         f"unseen_tall_131_03_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'cmu_131_03.bvh'}", frames=frames, distortion=True, body=tall,
             skirt_spec=SkirtSpec(waist_circumference=0.84, hem_circumference=1.85, length=0.62, rings=16, columns=40)),
