@@ -18,23 +18,16 @@ def hip_dofs(chain: KinematicChain, slot: int) -> list[int]:
     """Pose-vector indices of DoF ``slot`` of each hip: the hips are the root's children with three DoFs
     (core.rig.subject_chain: 0 flexion, 1 abduction, 2 rotation about the thigh's long axis)."""
     root = chain.names[0]
-    return [6 + int(np.flatnonzero(chain.dof_joint == i)[slot]) for i, j in enumerate(chain.joints)
-            if j.parent == root and len(j.axes) == 3]
+    return [chain.layout.index(f"{j.name}:{slot}") for j in chain.joints if j.parent == root and len(j.axes) == 3]
 
 
 def ankle_dofs(chain: KinematicChain, slot: int) -> list[int]:
-    """Pose-vector indices of DoF ``slot`` of each ankle: three-DoF joints below a hip's one-DoF child (the knee;
-    core.rig.subject_chain: 0 flexion, 1 adduction, 2 inversion)."""
-    names = [j.name for j in chain.joints]
+    """Pose-vector indices of DoF ``slot`` of each ankle: three-DoF joints below a one-DoF grandchild of the root
+    (the knee; core.rig.subject_chain: 0 flexion, 1 adduction, 2 inversion)."""
     root = chain.names[0]
-    out = []
-    for i, j in enumerate(chain.joints):
-        if len(j.axes) != 3 or j.parent is None or j.parent == root:
-            continue
-        knee = chain.joints[names.index(j.parent)]
-        if len(knee.axes) == 1 and knee.parent is not None and chain.joints[names.index(knee.parent)].parent == root:
-            out.append(6 + int(np.flatnonzero(chain.dof_joint == i)[slot]))
-    return out
+    legs = {j.name for j in chain.joints if j.parent == root}
+    knees = {j.name for j in chain.joints if j.parent in legs and len(j.axes) == 1}
+    return [chain.layout.index(f"{j.name}:{slot}") for j in chain.joints if j.parent in knees and len(j.axes) == 3]
 
 
 def tilt_dofs(chain: KinematicChain) -> tuple[np.ndarray, list[int], list[float]] | None:
