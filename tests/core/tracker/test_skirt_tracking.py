@@ -14,7 +14,7 @@ from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_res
 from drapecap.core.tracker.track import track
 
 from .capsule_scene import backgrounds, capsule_model, ring_cameras, walk_poses
-from .test_track import hip_flexion_errors_deg, knee_errors_deg, rough_start
+from .test_track import hip_flexion_errors_deg, knee_errors_deg, rough_start, thigh_world_errors_deg
 
 
 def skirted(model: BodyModel, length: float = 0.5) -> BodyModel:
@@ -125,25 +125,29 @@ class TestTrackWithSkirt:
                              start_pose=start))
         err = knee_errors_deg(model, [r.pose for r in results], truth)
         hip_err = hip_flexion_errors_deg(model, [r.pose for r in results], truth)
+        thigh_err = thigh_world_errors_deg(model, [r.pose for r in results], truth)
         iou = np.array([r.iou for r in results])
         bare = list(track(capsule_only(model), cams, lambda f: frames[f], list(frames), settings, plates=plates,
                           start_pose=start))
         bare_err = knee_errors_deg(model, [r.pose for r in bare], truth)
-        bare_hip_err = hip_flexion_errors_deg(model, [r.pose for r in bare], truth)
+        bare_thigh_err = thigh_world_errors_deg(model, [r.pose for r in bare], truth)
         bare_iou = np.array([r.iou for r in bare])
-        print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "hip", np.round(hip_err, 1).tolist(),
-              "IoU", iou.mean().round(3),
-              "| without: ", np.round(bare_err, 2).tolist(), "hip", np.round(bare_hip_err, 1).tolist(),
+        print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "thighs", np.round(thigh_err, 1).tolist(),
+              "hip flexion", np.round(hip_err, 1).tolist(), "IoU", iou.mean().round(3),
+              "| without: ", np.round(bare_err, 2).tolist(), "thighs", np.round(bare_thigh_err, 1).tolist(),
               "IoU", bare_iou.mean().round(3),
               "| winds", [(round(wind_heading(r.skirt.wind)), r.skirt.wind.force_deg) if r.skirt.wind else None
                           for r in results])
         assert all(r.skirt is not None for r in results)
-        # Measured: knee 1.41 deg, hip flexion 2.2 deg mean with the cloth model (1.69 / 3.2 with winds up to
-        # 45 deg and no extra pelvis weight); without it the knees (in view) are as good (1.25) but the hips are
-        # 31-43 deg off: the thighs are dragged out to the skirt's outline.
+        # The thighs are scored in world space: the capsule has no torso, so the pelvis' tilt - and a hip's
+        # flexion, measured from it - is seen only through the skirt's waist and is not determined (measured
+        # over rough starts 0-3 and 6 or 10 rounds, covered-body weight 0 or 0.5: hip flexion 0.9-27 deg off on
+        # average while the thighs' world orientation is 0.9-2.3 deg off, one start 6.8). Measured here: knee
+        # 1.00 deg, thighs 1.6 deg mean with the cloth model; without it the knees (in view) are as good but the
+        # thighs are dragged out to the skirt's outline (13 deg, up to 33).
         assert err.mean() < 5.0
-        assert hip_err.mean() < 6.0
-        assert bare_hip_err.mean() > 3 * hip_err.mean()
+        assert thigh_err.mean() < 3.0
+        assert bare_thigh_err.mean() > 3 * thigh_err.mean()
         assert iou.mean() > bare_iou.mean() + 0.03
         assert all(r.timings.get("drape", 0) > 0 for r in results)
 

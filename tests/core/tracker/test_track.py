@@ -25,6 +25,21 @@ def hip_flexion_errors_deg(model, poses, truth):
     return dof_errors_deg(model, poses, truth, ("thigh.L:0", "thigh.R:0"))
 
 
+def thigh_world_errors_deg(model, poses, truth):
+    """(frames, 2) angle of the rotation between each thigh's tracked and true world orientation, degrees: the
+    thighs' pose whatever the pelvis' tilt (which a hip's flexion is measured from)."""
+    idx = [model.chain.joint_index(n) for n in ("thigh.L", "thigh.R")]
+
+    def world(x):
+        return model.chain.forward(x).joint_transforms[idx, :3, :3]
+
+    out = []
+    for p, t in zip(poses, truth):
+        rel = np.einsum("kji,kjl->kil", world(p), world(t))  # R_p^T R_t per thigh
+        out.append(np.rad2deg(np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))))
+    return np.array(out)
+
+
 def rough_start(model, x, seed=0):
     """The truth moved by ~5 cm, ~5 deg at the root and ~10 deg at every joint: a user's rough posing."""
     rng = np.random.default_rng(seed)
