@@ -95,7 +95,11 @@ class TrackerSettings:
             the real cloth's outline. At ``pelvis_rim_weight`` on the covered hips, a fit from the true pose of
             the knee bend's frames 95-130 tilted the pelvis forward by 3.1 deg (hips +4.1); at 0.5 by 0.3 (hips
             +1.0). Over 240 frames: knee bend hip flexion 3.99 -> 1.55 deg, knee-up 3.90 -> 1.35; with the
-            reconstraining's give-up rule too 1.38 / 1.70 (docs/BENCHMARKS.md, session 10).
+            reconstraining's give-up rule too 1.38 / 1.70 (docs/BENCHMARKS.md, session 10). 0 (the covered body
+            only hides, like the legs' rims under the skirt): where the real cloth stands away from the legs (a
+            stomp kicks it out) they no longer follow it; a forward-leaning stomp's hip flexion 5.61 -> 2.69 deg,
+            the four motions' knee 1.00 -> 0.89 on average, hips at most 2.34 -> 2.09, every unseen take's hips
+            equal or better; the degraded walk 1.26 -> 1.33 knee, 1.87 -> 2.19 hip (session 18).
         skirt_waist_weight: the same for the skirt particles that hang from the pelvis (not from a leg);
             None = ``skirt_weight``. The free cloth below the waist swings (physical cloth lags, the kinematic
             draping does not), and its outline can only be matched by tilting the hidden pelvis, with both
@@ -171,7 +175,7 @@ class TrackerSettings:
     skirt_weight: float = 0.5
     pelvis_rim_weight: float = 3.0
     skirt_waist_weight: float | None = 0.2
-    covered_body_weight: float | None = 0.5
+    covered_body_weight: float | None = 0.0
     wind_search_rounds: int = 2
     wind_turn_deg: float = 45.0
     wind_force_step_deg: float = 10.0
