@@ -9,7 +9,9 @@ wide hips and thick thighs, a knee-length skirt (14 x 48 mesh), CMU 131_01 (real
 layout (cameras 2.2-2.6 m up looking down, irregular azimuths, unequal lenses, about twice the ring's lens
 distortion). Added in session 17, two subjects bent forward (the truth's pelvis tilted 30 deg): mid, 1.66 m in an
 18 x 36 skirt, Xia "old" (95 frames) on the ring; slim, 1.76 m in a 14 x 44 skirt, Xia "angry" (a high-stepping stomp,
-70 frames) on the high layout and on the ring. 640x480, lens distortion. The BVH files are read from
+70 frames) on the high layout and on the ring. Added in session 18: petite, 1.60 m, Xia "depressed" (95 frames:
+bent forward 20-42 deg, knees to 88) on the high layout, in a midi skirt (0.60 m, the hem below the knees) and in a
+short one (0.42 m). 640x480, lens distortion. The BVH files are read from
 ../shared/data/mocap beside the checkout (not copied into the project).
 """
 
@@ -41,6 +43,10 @@ def unseen_settings(frames: int) -> dict:
     slim = Anthropometry(height=1.76, hip_width=0.33, thigh_length=0.45, shank_length=0.45, ankle_height=0.08,
                          foot_length=0.26, waist_girth=0.70, hip_girth=0.92, thigh_girth=0.50, knee_girth=0.35,
                          calf_girth=0.33, ankle_girth=0.21)
+    petite = Anthropometry(height=1.60, hip_width=0.33, thigh_length=0.39, shank_length=0.38, ankle_height=0.07,
+                           foot_length=0.235, waist_girth=0.72, hip_girth=0.97, thigh_girth=0.55, knee_girth=0.36,
+                           calf_girth=0.34, ankle_girth=0.215)
+    depressed = f"bvh:{MOCAP / 'xia_depressed_13_000.bvh'}"
     slim_skirt = SkirtSpec(waist_circumference=0.74, hem_circumference=1.50, length=0.50, rings=14, columns=44)
     angry = f"bvh:{MOCAP / 'xia_angry_13_000.bvh'}"
     return {
@@ -57,6 +63,12 @@ def unseen_settings(frames: int) -> dict:
         f"unseen_short_strutting_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'xia_strutting_01_000.bvh'}", frames=frames, distortion=True, body=short,
             skirt_spec=SkirtSpec(waist_circumference=0.72, hem_circumference=1.30, length=0.45, rings=12, columns=56)),
+        f"unseen_petite_depressed_midi_high_{frames}f": TakeSettings(
+            motion=depressed, frames=frames, distortion=True, layout="high", body=petite,
+            skirt_spec=SkirtSpec(waist_circumference=0.76, hem_circumference=1.55, length=0.60, rings=16, columns=44)),
+        f"unseen_petite_depressed_short_high_{frames}f": TakeSettings(
+            motion=depressed, frames=frames, distortion=True, layout="high", body=petite,
+            skirt_spec=SkirtSpec(waist_circumference=0.76, hem_circumference=1.40, length=0.42, rings=12, columns=44)),
         f"unseen_heavy_high_131_01_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'cmu_131_01.bvh'}", frames=frames, distortion=True, layout="high", body=heavy,
             skirt_spec=SkirtSpec(waist_circumference=0.90, hem_circumference=1.70, length=0.55, rings=14, columns=48)),
