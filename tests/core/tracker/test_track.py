@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from drapecap.core.kinematics.twist import log_so3
 from drapecap.core.tracker.frame import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
 from drapecap.core.tracker.track import initial_pose, leg_grid, search_candidates, start_leg_configs, track
@@ -30,14 +31,11 @@ def thigh_world_errors_deg(model, poses, truth):
     thighs' pose whatever the pelvis' tilt (which a hip's flexion is measured from)."""
     idx = [model.chain.joint_index(n) for n in ("thigh.L", "thigh.R")]
 
-    def world(x):
-        return model.chain.forward(x).joint_transforms[idx, :3, :3]
+    def world(xs):
+        return np.array([model.chain.forward(x).joint_transforms[idx, :3, :3] for x in xs])
 
-    out = []
-    for p, t in zip(poses, truth):
-        rel = np.einsum("kji,kjl->kil", world(p), world(t))  # R_p^T R_t per thigh
-        out.append(np.rad2deg(np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))))
-    return np.array(out)
+    rel = np.einsum("fkji,fkjl->fkil", world(poses), world(truth))  # R_p^T R_t per frame and thigh
+    return np.rad2deg(np.linalg.norm(log_so3(rel), axis=-1))
 
 
 def rough_start(model, x, seed=0):
