@@ -46,6 +46,14 @@ class TrackerSettings:
             guesses are tracked side by side until, after at least ``start_min_frames`` frames, one's mean
             silhouette error is lower by ``start_margin`` than the other's, or for ``start_max_frames``
             frames; then the best one's frames are yielded (a latency of that many frames at the start).
+        mirrored_thigh_starts: with a skirt and no start pose, each start's first-frame fit with one thigh
+            mirrored front / back about the vertical (the knee turned to keep the shank; core.tracker.leg_mirror)
+            is fitted as one more start and takes part in the same vote. A skirt to below the knees hides which
+            way a thigh points: a petite subject's "depressed" walk in a midi skirt (hem 5-10 cm below the knees,
+            high layout, 95 frames) started with the right thigh forward where the truth's is behind and stayed
+            wrong for about 65 frames (knee 8.39 deg, hip 12.91, 47 frames lost); with it knee 1.39, hip 1.98,
+            none lost. Where the original start wins the take tracks bit for bit as without it; the first frame
+            fits three times as many starts (docs/BENCHMARKS.md, session 19).
         velocity_prediction: predict each frame from the last two (constant velocity) rather than the last.
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.
@@ -156,6 +164,7 @@ class TrackerSettings:
     start_min_frames: int = 3
     start_max_frames: int = 20
     start_margin: float = 0.02
+    mirrored_thigh_starts: bool = True
     velocity_prediction: bool = True
     samples: int = 6
     resample_error: float = 0.25

@@ -7,6 +7,7 @@ loses nothing already yielded.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import replace
 from typing import Callable, Generator, Iterator, Sequence
 
@@ -19,6 +20,7 @@ from .frame import (StageTimer, fit_to_targets, neutral_prior, plate_differences
                     silhouette_ious, track_frame)
 from .consistent_masks import hull_masks, temporal_vote
 from .initialise import heading_candidates, silhouette_centre
+from .leg_mirror import leg_sides, mirrored_thigh
 from .model import BodyModel
 from .result import FrameResult
 from .settings import TrackerSettings
@@ -291,8 +293,14 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                     later = [list(read_images(f)) for f in frames[1:1 + settings.first_vote_frames]]
                     search = search_candidates(model, cameras, images, plates, settings, timer, later)
                     starts = yield from _ticks(search, frame, report_pending)
-                hypotheses = [[first_frame(model, cameras, images, plates, frame, x, first_settings, timer)]
-                              for x in starts]
+                fit = functools.partial(first_frame, model, cameras, images, plates, frame,
+                                        settings=first_settings, timer=timer)
+                fitted = yield from _fitted_starts(fit, starts, frame, report_pending)
+                if start_pose is None and settings.mirrored_thigh_starts and model.skirt is not None:
+                    mirrored = [mirrored_thigh(model.chain, r.pose, side)
+                                for r in fitted for side in leg_sides(model.chain)]
+                    fitted += yield from _fitted_starts(fit, mirrored, frame, report_pending)
+                hypotheses = [[r] for r in fitted]
             else:
                 with timer("segment"):
                     previous = plate_differences(previous_images, plates) if settings.transient_filter else None
@@ -330,6 +338,17 @@ def _ticks(search: Generator[None, None, list[np.ndarray]], frame: int, report: 
             return done.value
         if report:
             yield Pending(frame, "searching the first pose")
+
+
+def _fitted_starts(fit: Callable[[np.ndarray], FrameResult], starts: Sequence[np.ndarray], frame: int,
+                   report: bool) -> Generator[Pending, None, list[FrameResult]]:
+    """Each start's first-frame fit, in order; a Pending marker after each one when ``report``."""
+    fitted = []
+    for x in starts:
+        fitted.append(fit(x))
+        if report:
+            yield Pending(frame, f"fitted start pose {len(fitted)} of {len(starts)}")
+    return fitted
 
 
 def _mean_error(results: list[FrameResult]) -> float:

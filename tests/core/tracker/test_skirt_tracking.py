@@ -152,6 +152,44 @@ class TestTrackWithSkirt:
         assert all(r.timings.get("drape", 0) > 0 for r in results)
 
 
+class TestMirroredThighStarts:
+    def test_a_start_with_a_thigh_on_the_wrong_side_is_mirrored(self, monkeypatch):
+        """The first frame's search found the pose but for the left thigh, forward where the truth's is behind (a
+        skirt hiding the knees fits both); each found start's fit with a thigh mirrored is one more start."""
+        import drapecap.core.tracker.track as track_module
+        from drapecap.core.jobs import Pending
+        from drapecap.core.tracker.leg_mirror import mirrored_thigh
+
+        model = skirted(capsule_model(), length=0.42)
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 9)[6:]  # left thigh 23 deg behind, right 23 forward at the first
+        frames = {k + 1: render_skirted(model, cams, plates, x, wind_from(20.0, 12.0), seed=k)
+                  for k, x in enumerate(truth)}
+        start = mirrored_thigh(model.chain, truth[0], "L")
+
+        def search(*args, **kwargs):
+            yield
+            return [start]
+
+        monkeypatch.setattr(track_module, "search_candidates", search)
+        settings = TrackerSettings(segment=False, icp_iterations=6, skirt_waist_weight=None, samples=0,
+                                   consistent_first_masks=False)
+        out = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
+                         report_pending=True))
+        automatic = [r for r in out if not isinstance(r, Pending)]
+        notes = [p.note for p in out if isinstance(p, Pending) and "fitted" in p.note]
+        given = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates, start_pose=start))
+        err = thigh_world_errors_deg(model, [r.pose for r in automatic], truth)
+        given_err = thigh_world_errors_deg(model, [r.pose for r in given], truth)
+        print("thigh errors (deg) with the mirrored starts", err.round(1).tolist(), "from the start pose alone",
+              given_err.round(1).tolist())
+        assert notes == ["fitted start pose 1 of 1", "fitted start pose 1 of 2", "fitted start pose 2 of 2"]
+        # measured: 0.9-3.7 deg; a start pose is the user's and is not mirrored: the left thigh 44-50 deg off
+        assert err.max() < 6.0
+        assert given_err[:, 0].min() > 20.0
+
+
 class TestEstimateWind:
     def test_force_stays_within_its_limit(self):
         from drapecap.core.tracker import views
