@@ -61,3 +61,10 @@ def mirrored_thigh(chain: KinematicChain, x: np.ndarray, side: str) -> np.ndarra
             if cost < best_cost:
                 best, best_cost = y, cost
     return best
+
+
+def switched_sides(chain: KinematicChain, before: np.ndarray, after: np.ndarray, side: str) -> bool:
+    """Whether the ``side`` thigh points to the other side of the vertical in pose ``after`` than in ``before``
+    (their pitches have opposite signs): a mirrored start whose fit went back to the original side is no
+    alternative, only the same start refitted."""
+    return thigh_pitch(chain, chain.forward(before), side) * thigh_pitch(chain, chain.forward(after), side) < 0

@@ -20,7 +20,7 @@ from .frame import (StageTimer, fit_to_targets, neutral_prior, plate_differences
                     silhouette_ious, track_frame)
 from .consistent_masks import hull_masks, temporal_vote
 from .initialise import heading_candidates, silhouette_centre
-from .leg_mirror import leg_sides, mirrored_thigh
+from .leg_mirror import leg_sides, mirrored_thigh, switched_sides
 from .model import BodyModel
 from .result import FrameResult
 from .settings import TrackerSettings
@@ -297,9 +297,11 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                                         settings=first_settings, timer=timer)
                 fitted = yield from _fitted_starts(fit, starts, frame, report_pending)
                 if start_pose is None and settings.mirrored_thigh_starts and model.skirt is not None:
-                    mirrored = [mirrored_thigh(model.chain, r.pose, side)
-                                for r in fitted for side in leg_sides(model.chain)]
-                    fitted += yield from _fitted_starts(fit, mirrored, frame, report_pending)
+                    pairs = [(r.pose, side) for r in fitted for side in leg_sides(model.chain)]
+                    mirrored = yield from _fitted_starts(fit, [mirrored_thigh(model.chain, x, side)
+                                                               for x, side in pairs], frame, report_pending)
+                    fitted += [r for r, (x, side) in zip(mirrored, pairs)
+                               if switched_sides(model.chain, x, r.pose, side)]
                 hypotheses = [[r] for r in fitted]
             else:
                 with timer("segment"):
