@@ -48,12 +48,14 @@ class TrackerSettings:
             frames; then the best one's frames are yielded (a latency of that many frames at the start).
         mirrored_thigh_starts: with a skirt and no start pose, each start's first-frame fit with one thigh
             mirrored front / back about the vertical (the knee turned to keep the shank; core.tracker.leg_mirror)
-            is fitted as one more start and takes part in the same vote. A skirt to below the knees hides which
-            way a thigh points: a petite subject's "depressed" walk in a midi skirt (hem 5-10 cm below the knees,
-            high layout, 95 frames) started with the right thigh forward where the truth's is behind and stayed
-            wrong for about 65 frames (knee 8.39 deg, hip 12.91, 47 frames lost); with it knee 1.39, hip 1.98,
-            none lost. Where the original start wins the take tracks bit for bit as without it; the first frame
-            fits three times as many starts (docs/BENCHMARKS.md, session 19).
+            is fitted as one more start and takes part in the same vote, unless its fit went back to the original
+            side of the vertical (the same start refitted: on the heavy take such a refit won the vote with the
+            hips 3 deg worse). A skirt to below the knees hides which way a thigh points: a petite subject's
+            "depressed" walk in a midi skirt (hem 5-10 cm below the knees, high layout, 95 frames) started with
+            the right thigh forward where the truth's is behind and stayed wrong for about 65 frames (knee 8.39
+            deg, hip 12.91, 47 frames lost); with it knee 1.39, hip 1.98, none lost. Every other bench take's
+            start is unchanged (bit for bit); the first frame fits up to three times as many starts
+            (docs/BENCHMARKS.md, session 19).
         velocity_prediction: predict each frame from the last two (constant velocity) rather than the last.
         samples: neighbouring start poses tried when the silhouette error stays above ``resample_error``.
         sample_spread_deg, sample_spread_m: spreads of those samples.

@@ -7,7 +7,7 @@ import pytest
 
 from drapecap.core.kinematics.chain import Joint, KinematicChain
 from drapecap.core.kinematics.synthetic import lower_body
-from drapecap.core.tracker.leg_mirror import leg_sides, mirrored_thigh, thigh_pitch
+from drapecap.core.tracker.leg_mirror import leg_sides, mirrored_thigh, switched_sides, thigh_pitch
 
 
 def pose(chain: KinematicChain, root=(0.0,) * 6, **dofs: float) -> np.ndarray:
@@ -101,6 +101,15 @@ class TestMirroredThigh:
         lo, hi = chain.joints[chain.joint_index("shin.L")].limits[0]
         assert lo <= y[chain.layout.index("shin.L:0")] <= hi
         assert y[chain.layout.index("thigh.L:0")] == pytest.approx(0.5)
+
+
+class TestSwitchedSides:
+    def test_sign_of_the_pitch(self):
+        chain, _ = lower_body()
+        x = pose(chain, TURNED, thigh_L_0=-0.3, thigh_R_0=0.1)
+        assert switched_sides(chain, x, mirrored_thigh(chain, x, "L"), "L")
+        assert not switched_sides(chain, x, mirrored_thigh(chain, x, "L"), "R")
+        assert not switched_sides(chain, x, pose(chain, TURNED, thigh_L_0=-0.05, thigh_R_0=0.1), "L")  # same side
 
 
 class TestLegSides:
