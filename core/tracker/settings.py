@@ -97,6 +97,16 @@ class TrackerSettings:
         pelvis_rim_weight: with a skirt, weight of correspondences on body vertices bound to the pelvis
             (core.tracker.model.BodyModel.root_bound) that the skirt does not cover (``covered_body_weight``):
             the lower torso above the waistband, the only visible part of the pelvis whose tilt the skirt hides.
+            6 since session 21 (3 before): with the covered body at 0 it is what sets the pelvis' tilt besides
+            the skirt's waist. Hip flexion lower on every bench take but the strutting walk (1.35 -> 1.46 deg):
+            dance 2.09 -> 1.68, angry ring 2.25 -> 1.53, heavy 2.06 -> 1.76, `make demo`'s 1.50 -> 1.04, the
+            midi take from its true first frame 5.10 -> 2.05; knees lower but on the walk (0.95 -> 1.02), the
+            strutting (1.08 -> 1.20) and the knee bend (0.52 -> 0.54); no lost frame (docs/BENCHMARKS.md,
+            sessions 19-21).
+        search_pelvis_rim_weight: ``pelvis_rim_weight`` during the first frame's search (None: the same). 3: at 6
+            the heavy subject's search returned only wrong starts (the best at mean silhouette error 0.135 with
+            the left knee 21 deg off; 11 frames lost) where at 3 it finds the right one (0.084); the first
+            frame's fits from the search's starts and the tracking run at ``pelvis_rim_weight`` (session 20).
         covered_body_weight: with a skirt, the weight of correspondences on body vertices the skirt covers in the
             rest pose (core.tracker.model.BodyModel.covered: inside the tube of the skirt draped on the rest
             pose, between waistband and hem) instead of their own (1, or ``pelvis_rim_weight``); None = their
@@ -177,6 +187,7 @@ class TrackerSettings:
     search_height_px: int = 240
     first_icp_factor: int = 3
     search_refined: int = 3
+    search_pelvis_rim_weight: float | None = 3.0
     consistent_first_masks: bool = True
     first_vote_frames: int = 2
     hull_voxel_m: float = 0.03
@@ -184,7 +195,7 @@ class TrackerSettings:
     initial_knee_grid_deg: tuple[float, ...] = (5.0, 45.0)
     initial_raised_legs_deg: tuple[tuple[float, float], ...] = ((70.0, 100.0), (70.0, 50.0))
     skirt_weight: float = 0.5
-    pelvis_rim_weight: float = 3.0
+    pelvis_rim_weight: float = 6.0
     skirt_waist_weight: float | None = 0.2
     covered_body_weight: float | None = 0.0
     wind_search_rounds: int = 2

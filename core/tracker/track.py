@@ -78,6 +78,8 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     The plate differences are first made consistent (core.tracker.consistent_masks): confirmed by the next
     frames' (``later_images``, one image list per frame) and by the other views' visual hull.
     """
+    if settings.search_pelvis_rim_weight is not None:
+        settings = replace(settings, pelvis_rim_weight=settings.search_pelvis_rim_weight)
     masks = consistent_first_masks(cameras, images, plates, later_images, settings)
     usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
     if len(usable) < 2:

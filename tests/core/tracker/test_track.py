@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from drapecap.core.kinematics.twist import log_so3
@@ -163,6 +165,35 @@ class TestInitialPose:
             ticks += 1
         assert ticks == 2 * len(start_leg_configs(0.0)) + 2 * len(leg_grid(model.chain, x, settings)) + 2
         assert len(guesses) == 2
+
+
+    def test_search_fits_at_its_own_pelvis_weight(self, monkeypatch):
+        # the first frame's search weights the pelvis' rim by ``search_pelvis_rim_weight`` (None: by
+        # ``pelvis_rim_weight``, as the fits after it do)
+        import drapecap.core.tracker.track as track_module
+
+        model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
+        seen = []
+        fit = track_module.fit_to_targets
+
+        def recording_fit(model, cameras, targets, x, prior, settings, timer):
+            seen.append(settings.pelvis_rim_weight)
+            return fit(model, cameras, targets, x, prior, settings, timer)
+
+        monkeypatch.setattr(track_module, "fit_to_targets", recording_fit)
+        base = TrackerSettings(segment=False, headings=(0.0,), initial_hip_grid_deg=(0.0,),
+                               initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=(), search_refined=1,
+                               pelvis_rim_weight=6.0)
+        for search_weight, expected in ((2.5, 2.5), (None, 6.0)):
+            seen.clear()
+            search = search_candidates(model, cams, images, plates,
+                                       replace(base, search_pelvis_rim_weight=search_weight), StageTimer())
+            while True:
+                try:
+                    next(search)
+                except StopIteration:
+                    break
+            assert seen and set(seen) == {expected}
 
 
 class TestLegGrid:
