@@ -101,8 +101,8 @@ class TrackerSettings:
             the skirt's waist. Hip flexion lower on every bench take but the strutting walk (1.35 -> 1.46 deg):
             dance 2.09 -> 1.68, angry ring 2.25 -> 1.53, heavy 2.06 -> 1.76, `make demo`'s 1.50 -> 1.04, the
             midi take from its true first frame 5.10 -> 2.05; knees lower but on the walk (0.95 -> 1.02), the
-            strutting (1.08 -> 1.20) and the knee bend (0.52 -> 0.54); no lost frame (docs/BENCHMARKS.md,
-            sessions 19-21).
+            strutting (1.08 -> 1.20), the paper-degraded walk (1.33 -> 1.36) and the knee bend (0.52 -> 0.54);
+            no lost frame (docs/BENCHMARKS.md, sessions 19-21).
         search_pelvis_rim_weight: ``pelvis_rim_weight`` during the first frame's search (None: the same). 3: at 6
             the heavy subject's search returned only wrong starts (the best at mean silhouette error 0.135 with
             the left knee 21 deg off; 11 frames lost) where at 3 it finds the right one (0.084); the first

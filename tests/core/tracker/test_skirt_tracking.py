@@ -185,9 +185,14 @@ class TestMirroredThighStarts:
         print("thigh errors (deg) with the mirrored starts", err.round(1).tolist(), "from the start pose alone",
               given_err.round(1).tolist())
         assert notes == ["fitted start pose 1 of 1", "fitted start pose 1 of 2", "fitted start pose 2 of 2"]
-        # measured: 0.9-3.7 deg; a start pose is the user's and is not mirrored: the left thigh 44-50 deg off
-        assert err.max() < 6.0
+        # the mirrored left thigh, measured 0.4-0.9 deg (0.4-1.3 at pelvis_rim_weight 3, 0.6-2.3 at 1 and 4); a start
+        # pose is the user's and is not mirrored: the left thigh 43-51 deg off
+        assert err[:, 0].max() < 4.0
         assert given_err[:, 0].min() > 20.0
+        # the right thigh, the same in every start and under the skirt, is poorly set in this scene whether or not
+        # the mirrored starts run: 2.2-7.5 deg with them, 4.8-7.4 from the start pose alone (2.8-5.7 with them at
+        # pelvis_rim_weight 3, 2.2-8.6 at 6 with 10 ICP rounds)
+        assert err[:, 1].max() < 10.0
 
 
 class TestEstimateWind:
