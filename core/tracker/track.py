@@ -76,7 +76,9 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     resolution with the first frame's ICP budget and the best of those is kept.
 
     The plate differences are first made consistent (core.tracker.consistent_masks): confirmed by the next
-    frames' (``later_images``, one image list per frame) and by the other views' visual hull.
+    frames' (``later_images``, one image list per frame) and by the other views' visual hull. Every fit of the
+    search weights the pelvis' rim by ``settings.search_pelvis_rim_weight`` (when set) instead of
+    ``settings.pelvis_rim_weight``.
     """
     if settings.search_pelvis_rim_weight is not None:
         settings = replace(settings, pelvis_rim_weight=settings.search_pelvis_rim_weight)

@@ -9,7 +9,8 @@ import numpy as np
 from drapecap.core.kinematics.twist import log_so3
 from drapecap.core.tracker.frame import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
-from drapecap.core.tracker.track import initial_pose, leg_grid, search_candidates, start_leg_configs, track
+from drapecap.core.tracker.track import (initial_candidates, initial_pose, leg_grid, search_candidates,
+                                         start_leg_configs, track)
 
 from .capsule_scene import backgrounds, capsule_model, high_fisheye_cameras, render, ring_cameras, walk_poses
 
@@ -166,7 +167,6 @@ class TestInitialPose:
         assert ticks == 2 * len(start_leg_configs(0.0)) + 2 * len(leg_grid(model.chain, x, settings)) + 2
         assert len(guesses) == 2
 
-
     def test_search_fits_at_its_own_pelvis_weight(self, monkeypatch):
         # the first frame's search weights the pelvis' rim by ``search_pelvis_rim_weight`` (None: by
         # ``pelvis_rim_weight``, as the fits after it do)
@@ -186,13 +186,8 @@ class TestInitialPose:
                                pelvis_rim_weight=6.0)
         for search_weight, expected in ((2.5, 2.5), (None, 6.0)):
             seen.clear()
-            search = search_candidates(model, cams, images, plates,
-                                       replace(base, search_pelvis_rim_weight=search_weight), StageTimer())
-            while True:
-                try:
-                    next(search)
-                except StopIteration:
-                    break
+            initial_candidates(model, cams, images, plates, replace(base, search_pelvis_rim_weight=search_weight),
+                               StageTimer())
             assert seen and set(seen) == {expected}
 
 
