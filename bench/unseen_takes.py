@@ -11,7 +11,9 @@ distortion). Added in session 17, two subjects bent forward (the truth's pelvis 
 18 x 36 skirt, Xia "old" (95 frames) on the ring; slim, 1.76 m in a 14 x 44 skirt, Xia "angry" (a high-stepping stomp,
 70 frames) on the high layout and on the ring. Added in session 18: petite, 1.60 m, Xia "depressed" (95 frames:
 bent forward 20-42 deg, knees to 88) on the high layout, in a midi skirt (0.60 m, the hem below the knees) and in a
-short one (0.42 m). 640x480, lens distortion. The BVH files are read from
+short one (0.42 m). Added in session 22, on the "low" layout (wide lenses at and below the hips, strong radial and
+some tangential distortion): broad, 1.80 m, narrow hips, a short skirt (0.44 m, 14 x 50 mesh), CMU 131_02 (real
+mocap); average, 1.65 m in a 0.56 m skirt (15 x 52 mesh), Xia "neutral" 16 (75 frames). 640x480, lens distortion. The BVH files are read from
 ../shared/data/mocap beside the checkout (not copied into the project).
 """
 
@@ -46,6 +48,12 @@ def unseen_settings(frames: int) -> dict:
     petite = Anthropometry(height=1.60, hip_width=0.33, thigh_length=0.39, shank_length=0.38, ankle_height=0.07,
                            foot_length=0.235, waist_girth=0.72, hip_girth=0.97, thigh_girth=0.55, knee_girth=0.36,
                            calf_girth=0.34, ankle_girth=0.215)
+    broad = Anthropometry(height=1.80, hip_width=0.33, thigh_length=0.46, shank_length=0.46, ankle_height=0.085,
+                          foot_length=0.275, waist_girth=0.84, hip_girth=0.98, thigh_girth=0.56, knee_girth=0.39,
+                          calf_girth=0.38, ankle_girth=0.235)
+    average = Anthropometry(height=1.65, hip_width=0.35, thigh_length=0.40, shank_length=0.40, ankle_height=0.075,
+                            foot_length=0.24, waist_girth=0.76, hip_girth=1.01, thigh_girth=0.58, knee_girth=0.37,
+                            calf_girth=0.36, ankle_girth=0.22)
     depressed = f"bvh:{MOCAP / 'xia_depressed_13_000.bvh'}"
     slim_skirt = SkirtSpec(waist_circumference=0.74, hem_circumference=1.50, length=0.50, rings=14, columns=44)
     angry = f"bvh:{MOCAP / 'xia_angry_13_000.bvh'}"
@@ -69,6 +77,13 @@ def unseen_settings(frames: int) -> dict:
         f"unseen_petite_depressed_short_high_{frames}f": TakeSettings(
             motion=depressed, frames=frames, distortion=True, layout="high", body=petite,
             skirt_spec=SkirtSpec(waist_circumference=0.76, hem_circumference=1.40, length=0.42, rings=12, columns=44)),
+        f"unseen_broad_low_131_02_{frames}f": TakeSettings(
+            motion=f"bvh:{MOCAP / 'cmu_131_02.bvh'}", frames=frames, distortion=True, layout="low", body=broad,
+            skirt_spec=SkirtSpec(waist_circumference=0.88, hem_circumference=1.45, length=0.44, rings=14, columns=50)),
+        f"unseen_average_low_neutral_{frames}f": TakeSettings(
+            motion=f"bvh:{MOCAP / 'xia_neutral_16_000.bvh'}", frames=frames, distortion=True, layout="low",
+            body=average,
+            skirt_spec=SkirtSpec(waist_circumference=0.80, hem_circumference=1.65, length=0.56, rings=15, columns=52)),
         f"unseen_heavy_high_131_01_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'cmu_131_01.bvh'}", frames=frames, distortion=True, layout="high", body=heavy,
             skirt_spec=SkirtSpec(waist_circumference=0.90, hem_circumference=1.70, length=0.55, rings=14, columns=48)),

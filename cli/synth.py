@@ -11,7 +11,7 @@ from pathlib import Path
 MOTIONS = ("walk", "dance", "knee_up", "knee_bend")
 NOISES = ("pixels", "boxes", "corrupt")
 # the keys of sample_scenes.rig.LAYOUTS, spelled here: importing it pulls OpenCV into every command's start-up
-LAYOUTS = ("ring", "high")
+LAYOUTS = ("ring", "high", "low")
 
 
 def _motion(value: str) -> str:
@@ -62,8 +62,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="degrade the footage: 25%% random pixels, random grey boxes, or a few corrupted frames")
     parser.add_argument("--distortion", action="store_true", help="radial lens distortion on the footage")
     parser.add_argument("--layout", choices=LAYOUTS, default="ring",
-                        help="camera layout: the paper's ring at hip height (default) or high cameras looking down "
-                             "at irregular azimuths with unequal lenses")
+                        help="camera layout: the paper's ring at hip height (default), high cameras looking down "
+                             "at irregular azimuths with unequal lenses, or low wide-angle cameras at and below the "
+                             "hips with strong distortion")
     parser.add_argument("--seed", type=int, default=0, help="seed of the degradations (default 0)")
     parser.add_argument("--preroll", type=int, default=60, help="cloth settling frames before the take (default 60)")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing take folder")

@@ -51,9 +51,9 @@ class TakeSettings:
         size: (width, height) of the footage in pixels.
         skirt: False for the no-skirt variant.
         noise: None | "pixels" | "boxes" | "corrupt" | "paper" (noise, boxes and a corrupted run).
-        distortion: radial lens distortion on the footage (and in the calibration): mild on the "ring", about
-            twice that on the "high" layout.
-        layout: the cameras' layout (sample_scenes.rig.LAYOUTS): "ring" (the paper's) or "high".
+        distortion: lens distortion on the footage (and in the calibration): mild radial on the "ring", about
+            twice that on the "high" layout, three times with some tangential on the "low" one.
+        layout: the cameras' layout (sample_scenes.rig.LAYOUTS): "ring" (the paper's), "high" or "low".
         seed: seed of the degradations.
         preroll: cloth settling frames before the take.
         png_compression: 0-9 for the footage PNGs.

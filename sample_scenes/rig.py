@@ -4,7 +4,10 @@ Layout "ring", like the paper's set-up: cameras at the four diagonals (radius >=
 at the hips; intrinsics plausible for a 640x480 machine-vision camera (fx ~ 650-680 px, square pixels,
 principal point a few pixels off centre), scaled with the image size. Layout "high", for re-measuring on a
 rig no tuning saw: irregular azimuths (gaps of 75-110 deg), cameras 2.2-2.6 m high looking down at the hips,
-wider and unequal lenses (fx 545-700 px) with about twice the ring's barrel distortion.
+wider and unequal lenses (fx 545-700 px) with about twice the ring's barrel distortion. Layout "low", for
+re-measuring on a third rig: cameras 0.55-0.9 m high (at and below the hips, so they see up under the hem) at
+irregular azimuths (gaps of 70-100 deg), wide unequal lenses (fx 450-520 px), three times the ring's barrel
+distortion and a little tangential (decentring) distortion, principal points 6-9 px off centre.
 """
 
 from __future__ import annotations
@@ -17,20 +20,26 @@ from ..core.camera import Camera, look_at
 from .anthropometry import Anthropometry
 
 # Per camera: azimuth (deg, from +X counter-clockwise), height (m), fx at 640 px width, principal point
-# offset (px at 640), k1, k2.
+# offset (px at 640), OpenCV distortion (k1, k2, p1, p2).
 RING = (
-    (-45.0, 1.15, 662.0, (4.2, -3.1), -0.07, 0.012),
-    (45.0, 1.40, 676.0, (-3.6, 2.4), -0.06, 0.010),
-    (135.0, 1.05, 655.0, (2.9, 3.8), -0.08, 0.015),
-    (-135.0, 1.30, 668.0, (-4.4, -2.2), -0.05, 0.008),
+    (-45.0, 1.15, 662.0, (4.2, -3.1), (-0.07, 0.012, 0.0, 0.0)),
+    (45.0, 1.40, 676.0, (-3.6, 2.4), (-0.06, 0.010, 0.0, 0.0)),
+    (135.0, 1.05, 655.0, (2.9, 3.8), (-0.08, 0.015, 0.0, 0.0)),
+    (-135.0, 1.30, 668.0, (-4.4, -2.2), (-0.05, 0.008, 0.0, 0.0)),
 )
 HIGH = (
-    (10.0, 2.45, 560.0, (-6.0, 4.0), -0.16, 0.035),
-    (95.0, 2.20, 610.0, (5.5, -2.5), -0.14, 0.028),
-    (185.0, 2.60, 545.0, (3.0, 6.0), -0.18, 0.040),
-    (260.0, 2.30, 700.0, (-4.0, -5.0), -0.12, 0.022),
+    (10.0, 2.45, 560.0, (-6.0, 4.0), (-0.16, 0.035, 0.0, 0.0)),
+    (95.0, 2.20, 610.0, (5.5, -2.5), (-0.14, 0.028, 0.0, 0.0)),
+    (185.0, 2.60, 545.0, (3.0, 6.0), (-0.18, 0.040, 0.0, 0.0)),
+    (260.0, 2.30, 700.0, (-4.0, -5.0), (-0.12, 0.022, 0.0, 0.0)),
 )
-LAYOUTS = {"ring": RING, "high": HIGH}
+LOW = (
+    (30.0, 0.55, 470.0, (8.0, -6.0), (-0.24, 0.050, 0.0015, -0.0010)),
+    (100.0, 0.80, 520.0, (-7.0, 5.0), (-0.20, 0.040, -0.0010, 0.0012)),
+    (200.0, 0.65, 450.0, (6.0, 7.0), (-0.26, 0.060, 0.0008, 0.0015)),
+    (290.0, 0.90, 500.0, (-9.0, -4.0), (-0.22, 0.045, -0.0012, -0.0008)),
+)
+LAYOUTS = {"ring": RING, "high": HIGH, "low": LOW}
 MIN_RADIUS = 3.0
 MAX_RADIUS = 9.0
 
@@ -42,12 +51,12 @@ def ring_cameras(radius: float, size: tuple[int, int], target: np.ndarray, disto
     w, h = size
     s = w / 640.0
     cams = []
-    for i, (az, height, fx, (dx, dy), k1, k2) in enumerate(layout_table(layout)):
+    for i, (az, height, fx, (dx, dy), coefficients) in enumerate(layout_table(layout)):
         a = np.radians(az)
         eye = np.array([center_xy[0] + radius * np.cos(a), center_xy[1] + radius * np.sin(a), height])
         R, t = look_at(eye, target)
         K = np.array([[fx * s, 0, (w - 1) / 2 + dx * s], [0, fx * s, (h - 1) / 2 + dy * s], [0, 0, 1.0]])
-        dist = np.array([k1, k2, 0.0, 0.0, 0.0]) if distortion else np.zeros(0)
+        dist = np.array([*coefficients, 0.0]) if distortion else np.zeros(0)
         cams.append(Camera(name=f"cam_{i + 1:02d}", K=K, dist=dist, R=R, t=t, size=(w, h)))
     return cams
 

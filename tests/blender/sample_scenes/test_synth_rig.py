@@ -16,6 +16,7 @@ class TestRingCameras:
     @pytest.mark.parametrize("layout, heights, fx, k1, gaps", [
         ("ring", (1.0, 1.5), (600, 700), (-0.1, -0.05), [90.0, 90.0, 90.0]),
         ("high", (2.2, 2.6), (540, 700), (-0.2, -0.12), [85.0, 90.0, 75.0]),
+        ("low", (0.5, 0.95), (450, 520), (-0.26, -0.2), [70.0, 100.0, 90.0]),
     ])
     def test_layout_and_intrinsics(self, layout, heights, fx, k1, gaps):
         target = np.array([0.0, 0.0, 0.55])
@@ -27,7 +28,7 @@ class TestRingCameras:
             to_target = (target - c.center) / np.linalg.norm(target - c.center)
             assert c.optical_axis @ to_target == pytest.approx(1.0)
             assert fx[0] <= c.K[0, 0] <= fx[1] and c.K[0, 0] == c.K[1, 1]
-            assert 0 < abs(c.K[0, 2] - 319.5) < 10 and k1[0] <= c.dist[0] <= k1[1]
+            assert 0 < abs(c.K[0, 2] - 319.5) < 10 and k1[0] <= c.dist[0] <= k1[1] and c.dist.shape == (5,)
         azimuths = sorted(np.degrees(np.arctan2(c.center[1], c.center[0])) % 360 for c in cams)
         np.testing.assert_allclose(np.diff(azimuths), gaps)
 
@@ -37,8 +38,17 @@ class TestRingCameras:
         assert all((target - c.center)[2] / np.linalg.norm(target - c.center) < -0.35 for c in cams)  # > 20 deg
         assert len({round(c.K[0, 0]) for c in cams}) == 4
 
+    def test_low_cameras_see_under_the_hem_through_decentred_lenses(self):
+        target = np.array([0.0, 0.0, 0.55])
+        cams = ring_cameras(4.0, (640, 480), target, distortion=True, layout="low")
+        # no higher than a 1.68 m subject's hip joints (0.91 m): they look level or up at the hem
+        assert max(c.center[2] for c in cams) <= 0.9 and all(c.optical_axis[2] > -0.1 for c in cams)
+        assert all(c.dist[2] != 0 and c.dist[3] != 0 and c.dist[4] == 0 for c in cams)
+        ring = ring_cameras(4.0, (640, 480), target, distortion=True)
+        assert all(c.dist[2] == c.dist[3] == 0 for c in ring)
+
     def test_unknown_layout_named(self):
-        with pytest.raises(ValueError, match="'square'.*ring, high"):
+        with pytest.raises(ValueError, match="'square'.*ring, high, low"):
             ring_cameras(4.0, (640, 480), np.zeros(3), layout="square")
 
     def test_scales_with_size(self):
@@ -57,7 +67,7 @@ def walk_points(body: Anthropometry) -> np.ndarray:
 
 
 class TestFitRing:
-    @pytest.mark.parametrize("layout, largest", [("ring", 6.0), ("high", 7.0)])
+    @pytest.mark.parametrize("layout, largest", [("ring", 6.0), ("high", 7.0), ("low", 7.0)])
     def test_walk_stays_in_view(self, layout: str, largest: float):
         pts = walk_points(Anthropometry())
         radius, target = fit_ring(pts, (640, 480), 0.56, layout=layout)
