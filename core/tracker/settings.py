@@ -138,7 +138,14 @@ class TrackerSettings:
             knee-up from the true pose, frames 76-92: hip flexion 4.54 deg without it, 2.70 with it; over 240
             frames with this session's wind and pelvis weight it trades the tilt against the draped skirt's
             front over a raised thigh: knee-up 3.99 deg with it, 2.55 without, but the knee bend, whose pelvis
-            tilts by up to 25 deg, 3.61 with it and 4.12 without; docs/BENCHMARKS.md, session 6).
+            tilts by up to 25 deg, 3.61 with it and 4.12 without; docs/BENCHMARKS.md, session 6). Off (0) since
+            session 22: where the silhouette error barely depends on the tilt it follows the draped skirt's
+            mismatch, and the constant-velocity prediction carries each accepted tilt into the next frame (a deep
+            crouch, Xia "neutral" 16, the hips -10, -32, -62 deg on three frames and lost; without the search the
+            take's hips are 1.61 deg, and the four motions' hips as good or better: docs/BENCHMARKS.md, session 22).
+            ``first_tilt_search_deg``: the same for the first frame's fits (from the search's starts), where the
+            pelvis may start far from its tilt (a subject bent forward 30 deg: without it the forward-leaning
+            stomp's first 25 frames were lost); None = ``tilt_search_deg``.
             ``tilt_refit``: refit the pose from a better tilt (2.10 on those frames, but knee 1.06 vs 0.70 and
             slower, so off). ``tilt_search_alternations``: the search runs in the last this many of a frame's
             ``outer_iterations`` alternations (each search is about 0.25 s a frame); 1 since session 11: with the
@@ -203,7 +210,8 @@ class TrackerSettings:
     wind_force_step_deg: float = 10.0
     wind_max_force_deg: float = 20.0
     wind_min_gain: float = 1e-6
-    tilt_search_deg: float = 8.0
+    tilt_search_deg: float = 0.0
+    first_tilt_search_deg: float | None = 8.0
     tilt_search_rounds: int = 3
     tilt_refit: bool = False
     tilt_search_alternations: int = 1

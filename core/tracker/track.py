@@ -277,7 +277,9 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
     settings = settings or TrackerSettings()
     first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
                              prior_root_weight=0.0,
-                             icp_iterations=settings.first_icp_iterations)
+                             icp_iterations=settings.first_icp_iterations,
+                             tilt_search_deg=settings.tilt_search_deg if settings.first_tilt_search_deg is None
+                             else settings.first_tilt_search_deg)
     hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
     previous_images: list[np.ndarray | None] = []
     try:

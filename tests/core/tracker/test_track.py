@@ -107,6 +107,33 @@ class TestTrack:
         assert first.frame == 1 and read == [1]
 
 
+class TestFirstFrameTiltSearch:
+    def test_first_frame_fits_search_the_tilt_at_their_own_step(self, monkeypatch):
+        # the first frame's fits search the pelvis tilt with ``first_tilt_search_deg`` (None: with
+        # ``tilt_search_deg``), the frames tracked after it with ``tilt_search_deg``
+        import drapecap.core.tracker.track as track_module
+
+        model = capsule_model()
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 3)
+        frames = {k + 1: render(model, cams, plates, x) for k, x in enumerate(truth)}
+        seen = []
+        track_frame = track_module.track_frame
+
+        def recording(model, cameras, images, plates, frame, x, settings, *args, **kwargs):
+            seen.append((frame, settings.tilt_search_deg))
+            return track_frame(model, cameras, images, plates, frame, x, settings, *args, **kwargs)
+
+        monkeypatch.setattr(track_module, "track_frame", recording)
+        base = TrackerSettings(segment=False, icp_iterations=2, first_icp_factor=1, tilt_search_deg=0.0)
+        for first, expected in ((8.0, 8.0), (None, 0.0)):
+            seen.clear()
+            list(track(model, cams, lambda f: frames[f], list(frames), replace(base, first_tilt_search_deg=first),
+                       plates=plates, start_pose=truth[0]))
+            assert seen == [(1, expected), (1, expected), (2, 0.0), (3, 0.0)]
+
+
 def posed_scene(dofs: dict[str, float]):
     """The capsule subject in the first walk pose with the named DoFs set (radians), seen by the ring of
     cameras: model, cameras, plates, pose and its images."""
