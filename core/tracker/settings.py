@@ -142,10 +142,11 @@ class TrackerSettings:
             session 22: where the silhouette error barely depends on the tilt it follows the draped skirt's
             mismatch, and the constant-velocity prediction carries each accepted tilt into the next frame (a deep
             crouch, Xia "neutral" 16, the hips -10, -32, -62 deg on three frames and lost; without the search the
-            take's hips are 1.61 deg, and the four motions' hips as good or better: docs/BENCHMARKS.md, session 22).
+            take's hips are 1.41 deg, the four motions' hips as good or better, the old / angry high walks' 0.12 /
+            0.20 deg worse: docs/BENCHMARKS.md, session 22).
             ``first_tilt_search_deg``: the same for the first frame's fits (from the search's starts), where the
             pelvis may start far from its tilt (a subject bent forward 30 deg: without it the forward-leaning
-            stomp's first 25 frames were lost); None = ``tilt_search_deg``.
+            stomp lost 12 of its first 25 frames); None = ``tilt_search_deg``.
             ``tilt_refit``: refit the pose from a better tilt (2.10 on those frames, but knee 1.06 vs 0.70 and
             slower, so off). ``tilt_search_alternations``: the search runs in the last this many of a frame's
             ``outer_iterations`` alternations (each search is about 0.25 s a frame); 1 since session 11: with the
