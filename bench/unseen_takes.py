@@ -13,8 +13,8 @@ distortion). Added in session 17, two subjects bent forward (the truth's pelvis 
 bent forward 20-42 deg, knees to 88) on the high layout, in a midi skirt (0.60 m, the hem below the knees) and in a
 short one (0.42 m). Added in session 22, on the "low" layout (wide lenses at and below the hips, strong radial and
 some tangential distortion): broad, 1.80 m, narrow hips, a short skirt (0.44 m, 14 x 50 mesh), CMU 131_02 (real
-mocap); average, 1.65 m in a 0.56 m skirt (15 x 52 mesh), Xia "neutral" 16 (75 frames). 640x480, lens distortion. The BVH files are read from
-../shared/data/mocap beside the checkout (not copied into the project).
+mocap); average, 1.65 m in a 0.56 m skirt (15 x 52 mesh), Xia "neutral" 16 (75 frames). 640x480, lens distortion.
+The BVH files are read from ../shared/data/mocap beside the checkout (not copied into the project).
 """
 
 from __future__ import annotations

@@ -60,7 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-skirt", action="store_true", help="the no-skirt variant (legs only)")
     parser.add_argument("--noise", choices=NOISES, default=None,
                         help="degrade the footage: 25%% random pixels, random grey boxes, or a few corrupted frames")
-    parser.add_argument("--distortion", action="store_true", help="radial lens distortion on the footage")
+    parser.add_argument("--distortion", action="store_true", help="lens distortion on the footage (radial; tangential too on the low layout)")
     parser.add_argument("--layout", choices=LAYOUTS, default="ring",
                         help="camera layout: the paper's ring at hip height (default), high cameras looking down "
                              "at irregular azimuths with unequal lenses, or low wide-angle cameras at and below the "
