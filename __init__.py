@@ -1,21 +1,21 @@
-"""DrapeCap Blender extension: registration only (the code lives in addon/, operators/ and core/)."""
+"""DrapeCap Blender extension: registration only (the code lives in addon/, operators/, adapters/ and core/)."""
 
 from __future__ import annotations
 
 import importlib
 
-# Registered in this order, unregistered in reverse. Each module exports a ``CLASSES`` tuple and may
-# define ``register_extra()`` / ``unregister_extra()`` for properties that hang off Blender types.
+# Registered in this order, unregistered in reverse. Each module may export a ``CLASSES`` tuple and may
+# define ``register_extra()`` / ``unregister_extra()`` for properties and handlers that hang off Blender types.
 _MODULES = (
     "addon.preferences",
     "addon.properties",
-    "operators.scene_cameras",
+    "adapters.scene_cameras",
     "operators.import_cameras",
     "operators.import_footage",
     "operators.track",
-    "operators.results",
+    "operators.filter_curves",
+    "operators.exports",
     "operators.retarget",
-    "operators.export_fbx",
     "operators.report",
     "operators.overlay",
     "addon.cli_command",
@@ -31,7 +31,7 @@ def register() -> None:
     import bpy
 
     for module in _modules():
-        for cls in module.CLASSES:
+        for cls in getattr(module, "CLASSES", ()):
             bpy.utils.register_class(cls)
         if hasattr(module, "register_extra"):
             module.register_extra()
@@ -43,5 +43,5 @@ def unregister() -> None:
     for module in reversed(_modules()):
         if hasattr(module, "unregister_extra"):
             module.unregister_extra()
-        for cls in reversed(module.CLASSES):
+        for cls in reversed(getattr(module, "CLASSES", ())):
             bpy.utils.unregister_class(cls)

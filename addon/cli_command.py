@@ -12,7 +12,7 @@ def _run(argv: list[str]) -> int:
 
     try:
         return main(argv)
-    except SystemExit as exc:  # argparse and run_operator exit with a status
+    except SystemExit as exc:  # argparse and the commands exit with a status
         return int(exc.code or 0) if isinstance(exc.code, int) else 1
 
 
@@ -27,6 +27,3 @@ def unregister_extra() -> None:
     if _handle is not None:
         bpy.utils.unregister_cli_command(_handle)
         _handle = None
-
-
-CLASSES: tuple = ()

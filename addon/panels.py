@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import bpy
 
-from ..operators.import_footage import PROP_FOOTAGE, PROP_OFFSET, scene_cameras
-from ..operators.scene_cameras import PROP_NAME, PROP_SIZE
+from ..adapters import custom_properties as props
+from ..adapters.scene_cameras import scene_cameras
 
 
 class _DrapeCapPanel:
@@ -35,10 +35,10 @@ class DRAPECAP_PT_cameras(_DrapeCapPanel, bpy.types.Panel):
             return
         col = layout.column(align=True)
         for obj in cams:
-            w, h = (int(v) for v in obj[PROP_SIZE])
+            w, h = (int(v) for v in obj[props.CAMERA_SIZE])
             row = col.row(align=True)
             active = context.scene.camera == obj
-            op = row.operator("drapecap.look_through", text=str(obj.get(PROP_NAME, obj.name)),
+            op = row.operator("drapecap.look_through", text=str(obj.get(props.CAMERA_NAME, obj.name)),
                               icon="VIEW_CAMERA" if active else "CAMERA_DATA", depress=active)
             op.camera = obj.name
             row.label(text=f"{w}x{h}")
@@ -54,13 +54,13 @@ class DRAPECAP_PT_footage(_DrapeCapPanel, bpy.types.Panel):
         layout.prop(settings, "footage_dir")
         layout.template_list("DRAPECAP_UL_footage", "", settings, "footage", settings, "footage_index", rows=4)
         layout.operator("drapecap.import_footage", icon="FILE_MOVIE")
-        loaded = [o for o in scene_cameras(context.scene) if PROP_FOOTAGE in o]
+        loaded = [o for o in scene_cameras(context.scene) if props.FOOTAGE in o]
         if loaded:
             layout.label(text=f"{len(loaded)} cameras with footage, frames "
                               f"{context.scene.frame_start}-{context.scene.frame_end}")
             for obj in loaded:
-                if obj.get(PROP_OFFSET):
-                    layout.label(text=f"{obj.name}: offset {obj[PROP_OFFSET]}")
+                if obj.get(props.FOOTAGE_OFFSET):
+                    layout.label(text=f"{obj.name}: offset {obj[props.FOOTAGE_OFFSET]}")
 
 
 class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
@@ -92,8 +92,8 @@ class DRAPECAP_PT_track(_DrapeCapPanel, bpy.types.Panel):
             op.use_armature_pose = settings.use_armature_pose
             op.ring_coupling = settings.ring_coupling
         arm = settings.armature
-        if arm is not None and "drapecap_confidence" in arm:
-            layout.label(text=f"Confidence at this frame: {arm['drapecap_confidence']:.2f}")
+        if arm is not None and props.CONFIDENCE in arm:
+            layout.label(text=f"Confidence at this frame: {arm[props.CONFIDENCE]:.2f}")
 
 
 class DRAPECAP_PT_results(_DrapeCapPanel, bpy.types.Panel):

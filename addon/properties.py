@@ -1,4 +1,4 @@
-"""Scene-level DrapeCap settings (``scene.drapecap``)."""
+"""Scene-level DrapeCap settings (``scene.drapecap``, ``scene.drapecap_retarget``)."""
 
 from __future__ import annotations
 
@@ -50,12 +50,23 @@ class DRAPECAP_PG_scene(bpy.types.PropertyGroup):
     footage_index: bpy.props.IntProperty()
 
 
-CLASSES = (DRAPECAP_PG_footage_item, DRAPECAP_PG_scene)
+class DRAPECAP_PG_retarget(bpy.types.PropertyGroup):
+    """Results panel inputs for retargeting (``scene.drapecap_retarget``)."""
+
+    target: bpy.props.PointerProperty(name="Target", type=bpy.types.Object, poll=_is_armature,
+                                      description="Armature to bake the tracked motion onto")
+    bone_map: bpy.props.StringProperty(name="Target Bone Map", subtype="FILE_PATH",
+                                       description="JSON {role: bone} for a target whose bone names are not recognised")
+
+
+CLASSES = (DRAPECAP_PG_footage_item, DRAPECAP_PG_scene, DRAPECAP_PG_retarget)
 
 
 def register_extra() -> None:
     bpy.types.Scene.drapecap = bpy.props.PointerProperty(type=DRAPECAP_PG_scene)
+    bpy.types.Scene.drapecap_retarget = bpy.props.PointerProperty(type=DRAPECAP_PG_retarget)
 
 
 def unregister_extra() -> None:
+    del bpy.types.Scene.drapecap_retarget
     del bpy.types.Scene.drapecap

@@ -42,8 +42,8 @@ def views_of(take: Path, n_frames: int) -> list[tuple]:
     from drapecap.cli.track import prepare_scene, resolve_inputs
     from drapecap.core.take import read_manifest
     from drapecap.core.tracker.skirt_model import ClothState
-    from drapecap.operators.rig_data import load_subject, read_chain_pose
-    from drapecap.operators.track_session import build_session
+    from drapecap.adapters.rig_data import load_subject, read_chain_pose
+    from drapecap.adapters.track_session import build_session
     from drapecap.sample_scenes.masks import render_masks
 
     m = read_manifest(take)

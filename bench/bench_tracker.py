@@ -62,7 +62,7 @@ def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, 
     from drapecap.cli.track import prepare_scene, resolve_inputs
     from drapecap.core.tracker.settings import TrackerSettings
     from drapecap.core.tracker.track import track
-    from drapecap.operators.track_session import build_session
+    from drapecap.adapters.track_session import build_session
 
     spec = resolve_inputs(argparse.Namespace(take=str(take)))
     a, b = prepare_scene(spec, frames)
@@ -108,7 +108,7 @@ def _skirt_truth(take: Path, spec: dict, session):
     from drapecap.core.cloth.frame import transform_points
     from drapecap.core.cloth.transfer import grid_coordinates
     from drapecap.core.take import read_manifest, read_skirt_vertices
-    from drapecap.operators.rig_data import read_rest_shape
+    from drapecap.adapters.rig_data import read_rest_shape
 
     m = read_manifest(take)
     if not m.truth.skirt_vertices:

@@ -1,7 +1,7 @@
 """The per-take pipeline of ``drapecap batch``, run in Blender: an ordered list of steps, each writing files.
 
-A step names the operator it needs; when that operator is not registered (a later version brings it) the
-step is skipped with a logged note. Adding a step is one line in :data:`STEPS` plus its function.
+Each step calls the adapters' public function for its job (the same the operators wrap). Adding a step is
+one line in :data:`STEPS` plus its function.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from .blender_session import log, new_scene, run_operator, save_blend
+from .blender_session import exit_on_user_error, log, new_scene, report, run_job_or_exit, save_blend
 from .track import skirt_cache_path
 
 STEPS_FILE = ".steps.json"
@@ -57,48 +57,18 @@ class TakeJob:
 @dataclass(frozen=True)
 class Step:
     """``run(job)`` must leave every path of ``outputs`` (relative to ``job.out``) behind; it may return a
-    note for the log. With ``operator`` set, the step is skipped when that operator is not registered."""
+    note for the log."""
 
     name: str
     outputs: tuple[str, ...]
     run: Callable[[TakeJob], str | None]
-    operator: str = ""
 
 
-# ---- operator calls ---------------------------------------------------------------------------
-def operator_class_name(idname: str) -> str:
-    """``drapecap.export_fbx`` -> ``DRAPECAP_OT_export_fbx`` (the registered class in ``bpy.types``)."""
-    module, _, name = idname.partition(".")
-    return f"{module.upper()}_OT_{name}"
-
-
-def operator_available(idname: str) -> bool:
-    import bpy
-
-    return hasattr(bpy.types, operator_class_name(idname))
-
-
-def call_operator(idname: str, **candidates: Any) -> list[str]:
-    """Run ``idname`` with those of ``candidates`` it has properties for; returns the names it has none for.
-
-    Steps of operators that other modules provide pass what they know (armature, file paths) and work
-    whichever of those the operator takes. SystemExit(1) with the operator's error (cli.blender_session).
-    """
-    import bpy
-
-    module, _, name = idname.partition(".")
-    op = getattr(getattr(bpy.ops, module), name)
-    accepted = {p.identifier for p in op.get_rna_type().properties}
-    run_operator(op, **{k: v for k, v in candidates.items() if k in accepted})
-    return sorted(set(candidates) - accepted)
-
-
-def _unused_note(unused: list[str]) -> str | None:
-    return f"the operator has no {', '.join(unused)} option (not passed)" if unused else None
-
-
-# ---- the steps --------------------------------------------------------------------------------
+# ---- the steps: each calls its adapters function (a UserError exits with its message) ------------
 def _track(job: TakeJob) -> str | None:
+    import bpy
+
+    from ..adapters.tracking import track_armature
     from .track import prepare_scene, resolve_inputs
 
     s = job.settings
@@ -106,8 +76,8 @@ def _track(job: TakeJob) -> str | None:
     job.frames = prepare_scene(job.spec, s["frames"])
     a, b = job.frames
     log(f"drapecap batch: tracking frames {a}-{b}")
-    options: dict[str, Any] = dict(armature=job.armature, body=job.spec["body"], frame_start=a, frame_end=b,
-                                   bone_map=s["bone_map"], use_segmentation=not s["no_segmentation"],
+    options: dict[str, Any] = dict(frame_start=a, frame_end=b, bone_map=s["bone_map"],
+                                   use_segmentation=not s["no_segmentation"],
                                    use_armature_pose=s["start_from_armature"])
     if s["icp_iterations"]:
         options["icp_iterations"] = s["icp_iterations"]
@@ -115,16 +85,24 @@ def _track(job: TakeJob) -> str | None:
         options.update(skirt=job.skirt, cache_path=str(skirt_cache_path(job.out / "tracked.blend", job.skirt)),
                        ring_coupling=s["ring_coupling"])
     start = time.perf_counter()
-    unused = call_operator("drapecap.track", **options)
+    with exit_on_user_error():
+        tracking = track_armature(bpy.context.scene, job.armature, job.spec["body"], **options)
+    run_job_or_exit(tracking, "tracking")
     job.seconds_per_frame = (time.perf_counter() - start) / (b - a + 1)
-    return _unused_note(unused)
+    return None
 
 
 def _filter(job: TakeJob) -> str | None:
+    import bpy
+
+    from ..adapters.curve_filter import filter_curves
+
     hz = job.settings["filter_hz"]
     if not hz:
         return "off (--filter-hz 0)"
-    return _unused_note(call_operator("drapecap.filter_curves", armature=job.armature, cutoff_hz=hz))
+    with exit_on_user_error():
+        filter_curves(bpy.context, job.armature, cutoff_hz=hz, report=report)
+    return None
 
 
 def _blend(job: TakeJob) -> str | None:
@@ -133,44 +111,72 @@ def _blend(job: TakeJob) -> str | None:
 
 
 def _bvh(job: TakeJob) -> str | None:
+    import bpy
+
+    from ..adapters.exports import export_bvh
+
     a, b = job.frames
-    return _unused_note(call_operator("drapecap.export_bvh", armature=job.armature,
-                                      filepath=str(job.out / "motion.bvh"), frame_start=a, frame_end=b))
+    with exit_on_user_error():
+        export_bvh(bpy.context, job.armature, str(job.out / "motion.bvh"), frame_start=a, frame_end=b, report=report)
+    return None
 
 
 def _angles(job: TakeJob) -> str | None:
-    return _unused_note(call_operator("drapecap.export_angles_csv", armature=job.armature,
-                                      filepath=str(job.out / "angles.csv"), bone_map=job.settings["bone_map"]))
+    import bpy
+
+    from ..adapters.exports import export_angles_csv
+
+    with exit_on_user_error():
+        export_angles_csv(bpy.context, job.armature, str(job.out / "angles.csv"), bone_map=job.settings["bone_map"],
+                          report=report)
+    return None
 
 
 def _fbx(job: TakeJob) -> str | None:
-    return _unused_note(call_operator("drapecap.export_fbx", armature=job.armature,
-                                      filepath=str(job.out / "motion.fbx")))
+    import bpy
+
+    from ..adapters.exports import export_fbx
+
+    with exit_on_user_error():
+        export_fbx(bpy.context, job.armature, str(job.out / "motion.fbx"), report=report)
+    return None
 
 
 def _report(job: TakeJob) -> str | None:
+    import bpy
+
+    from ..adapters.report import export_report
+
     truth = job.spec.get("truth_angles")
-    return _unused_note(call_operator("drapecap.export_report", armature=job.armature, directory=str(job.out),
-                                      truth_csv=str(truth) if truth else "", bone_map=job.settings["bone_map"],
-                                      take_name=job.take.name, seconds_per_frame=job.seconds_per_frame))
+    with exit_on_user_error():
+        export_report(bpy.context, job.armature, str(job.out), truth_csv=str(truth) if truth else "",
+                      bone_map=job.settings["bone_map"], take_name=job.take.name,
+                      seconds_per_frame=job.seconds_per_frame, report=report)
+    return None
 
 
 def _overlays(job: TakeJob) -> str | None:
+    import bpy
+
+    from ..adapters.overlay import render_overlays
+
     a, b = job.frames
     objects = ",".join([job.spec["body"]] + ([job.skirt] if job.skirt else []))
-    return _unused_note(call_operator("drapecap.render_overlays", objects=objects,
-                                      directory=str(job.out / "overlays"), frame_start=a, frame_end=b))
+    with exit_on_user_error():
+        overlays = render_overlays(bpy.context, str(job.out / "overlays"), objects, frame_start=a, frame_end=b)
+    run_job_or_exit(overlays, "the overlays")
+    return None
 
 
 STEPS: tuple[Step, ...] = (
-    Step("track", (), _track, "drapecap.track"),
-    Step("filter", (), _filter, "drapecap.filter_curves"),
+    Step("track", (), _track),
+    Step("filter", (), _filter),
     Step("blend", ("tracked.blend",), _blend),
-    Step("bvh", ("motion.bvh",), _bvh, "drapecap.export_bvh"),
-    Step("angles", ("angles.csv",), _angles, "drapecap.export_angles_csv"),
-    Step("fbx", ("motion.fbx",), _fbx, "drapecap.export_fbx"),
-    Step("report", ("angles.png", "report.md"), _report, "drapecap.export_report"),
-    Step("overlays", ("overlays",), _overlays, "drapecap.render_overlays"),
+    Step("bvh", ("motion.bvh",), _bvh),
+    Step("angles", ("angles.csv",), _angles),
+    Step("fbx", ("motion.fbx",), _fbx),
+    Step("report", ("angles.png", "report.md"), _report),
+    Step("overlays", ("overlays",), _overlays),
 )
 STEP_NAMES: tuple[str, ...] = tuple(s.name for s in STEPS)
 
@@ -179,18 +185,14 @@ STEP_NAMES: tuple[str, ...] = tuple(s.name for s in STEPS)
 def run_steps(job: TakeJob, steps: tuple[Step, ...] = STEPS) -> dict[str, str]:
     """Run ``steps`` in order on a fresh scene; step name -> "done" / "skipped: why" (also in ``.steps.json``).
 
-    Raises StepError when a step leaves an output missing; operator errors exit (SystemExit(1)) with
-    the message on stderr.
+    Raises StepError when a step leaves an output missing; bad input exits (SystemExit(1)) with the
+    message on stderr.
     """
     new_scene()
     status: dict[str, str] = {}
     for step in steps:
         if step.name in job.settings["skip"]:
             status[step.name] = "skipped: --skip"
-            log(f"drapecap batch: step {step.name}: {status[step.name]}")
-            continue
-        if step.operator and not operator_available(step.operator):
-            status[step.name] = f"skipped: operator {step.operator} is not available in this version"
             log(f"drapecap batch: step {step.name}: {status[step.name]}")
             continue
         log(f"drapecap batch: step {step.name} ...")

@@ -1,4 +1,4 @@
-"""Running DrapeCap's operators from the command line with Blender as a Python module."""
+"""The command line's Blender session (Blender as a Python module): files, registration, reports and exits."""
 
 from __future__ import annotations
 
@@ -44,20 +44,36 @@ def open_blend(path: str | Path) -> None:
     bpy.ops.wm.open_mainfile(filepath=str(path), load_ui=False)
 
 
-def run_operator(op, **kwargs) -> set[str]:
-    """Call ``op``; on an error report or cancel, print why and raise SystemExit(1).
+def report(level: str, message: str) -> None:
+    """The command line's Report for the adapters' functions: errors on stderr, the rest on stdout."""
+    if level == "ERROR":
+        print(f"drapecap: {message}", file=sys.stderr, flush=True)
+    else:
+        log(f"drapecap: {message}" if level == "INFO" else f"drapecap: {level.lower()}: {message}")
 
-    Blender prints the operator's info and warning reports itself in background mode.
-    """
+
+@contextmanager
+def exit_on_user_error():
+    """Print a ``UserError`` raised in the block (bad input, nothing changed) and exit with status 1."""
+    from ..adapters.jobs import UserError
+
     try:
-        result = op(**kwargs)
-    except RuntimeError as exc:  # bpy.ops raises for an operator that reported an error
-        print(f"drapecap: {exc}".rstrip(), file=sys.stderr, flush=True)
+        yield
+    except UserError as exc:
+        print(f"drapecap: {exc}", file=sys.stderr, flush=True)
         raise SystemExit(1) from None
-    if "FINISHED" not in result:
-        print(f"drapecap: {op.idname_py()} was cancelled", file=sys.stderr, flush=True)
+
+
+def run_job_or_exit(job, what: str) -> None:
+    """Run an adapters job to the end (:func:`..adapters.jobs.run_job`); SystemExit(1) when it failed or was
+    cancelled (Ctrl-C; the results so far are kept), the reason on stderr."""
+    from ..adapters.jobs import JobRunner
+
+    runner = JobRunner(job, report)
+    if not runner.run():
+        if not runner.failed:
+            print(f"drapecap: {what} was cancelled", file=sys.stderr, flush=True)
         raise SystemExit(1)
-    return result
 
 
 def save_blend(path: str | Path) -> Path:

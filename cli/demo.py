@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .blender_session import log, new_scene, run_operator, save_blend
+from .blender_session import exit_on_user_error, log, new_scene, report, save_blend
+from .track import UP_AXIS
 
 REPO = Path(__file__).resolve().parents[1]
 DEMO_TAKE = REPO / "sample_scenes" / "demo_take"
@@ -32,7 +33,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import bpy
 
-    from ..operators.rig_data import load_subject, read_chain_pose
+    from ..adapters import custom_properties as props
+    from ..adapters.camera_import import import_cameras
+    from ..adapters.footage_import import import_footage
+    from ..adapters.rig_data import load_subject, read_chain_pose
     from .batch import BatchSettings
     from .batch_steps import STEPS, TakeJob, run_steps
     from .evaluate import evaluate_poses, print_table
@@ -54,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
         poses, ious = [], []
         for f in frames:
             poses.append(read_chain_pose(arm, subject, frame=f))  # sets the scene to frame f
-            ious.append(1.0 - float(arm.get("drapecap_silhouette_error", np.nan)))
+            ious.append(1.0 - float(arm.get(props.SILHOUETTE_ERROR, np.nan)))
         row = evaluate_poses(subject, frames, np.array(poses), spec["truth_angles"])
         row.update(frames=len(frames), t_total=job.seconds_per_frame, iou=float(np.nanmean(ious)))
         print()
@@ -66,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
     calibration = real / "calibration" / "Calib.qca.txt"
     if calibration.is_file():
         new_scene()
-        run_operator(bpy.ops.drapecap.import_cameras, filepath=str(calibration))
-        run_operator(bpy.ops.drapecap.import_footage, directory=str(real / "videos"))
+        with exit_on_user_error():
+            import_cameras(bpy.context.scene, str(calibration), up_axis=UP_AXIS, report=report)
+            import_footage(bpy.context.scene, directory=str(real / "videos"), report=report)
         log(f"demo: wrote {save_blend(out / 'pose2sim_demo.blend')} (real Pose2Sim rig and footage)")
     return 0

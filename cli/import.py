@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from .blender_session import log, new_scene, run_operator, save_blend
+from .blender_session import exit_on_user_error, log, new_scene, report, save_blend
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -21,14 +21,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import bpy
 
+    from ..adapters.camera_import import import_cameras
+    from ..adapters.footage_import import import_footage
+
     new_scene()
-    if args.map:
-        json.loads(args.map)  # fail early on bad JSON
-    run_operator(bpy.ops.drapecap.import_cameras, filepath=args.calibration, calibration_format=args.format,
-                 units=args.units, up_axis=args.up)
-    if args.footage or args.map:
-        run_operator(bpy.ops.drapecap.import_footage, directory=args.footage, mapping=args.map)
+    mapping = json.loads(args.map) if args.map else None  # fail early on bad JSON
     scene = bpy.context.scene
+    with exit_on_user_error():
+        import_cameras(scene, args.calibration, calibration_format=args.format, units=args.units, up_axis=args.up,
+                       report=report)
+        if args.footage or args.map:
+            import_footage(scene, directory=args.footage, mapping=mapping, report=report)
     path = save_blend(args.out)
     log(f"wrote {path}: {len([o for o in scene.objects if o.type == 'CAMERA'])} cameras, "
         f"frames {scene.frame_start}-{scene.frame_end} at {scene.render.fps / scene.render.fps_base:g} fps")

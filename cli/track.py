@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from pathlib import Path
 
-from .blender_session import log, open_blend, run_operator, save_blend
+from .blender_session import exit_on_user_error, log, open_blend, report, run_job_or_exit, save_blend
+
+# calibrations are read Z-up (as ``import --up`` defaults), whatever the extension's Default Up Axis preference says
+UP_AXIS = "+Z"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -79,15 +81,18 @@ def prepare_scene(spec: dict, frames: str = "") -> tuple[int, int]:
     """Open the subject, import cameras, footage and plates; returns the frame range to track."""
     import bpy
 
+    from ..adapters.camera_import import import_cameras
+    from ..adapters.footage_import import import_footage
+
     open_blend(spec["subject"])
-    run_operator(bpy.ops.drapecap.import_cameras, filepath=str(spec["calibration"]))
-    if "mapping" in spec:
-        run_operator(bpy.ops.drapecap.import_footage, mapping=json.dumps(spec["mapping"]),
-                     offsets=json.dumps(spec["offsets"]))
-    else:
-        run_operator(bpy.ops.drapecap.import_footage, directory=spec["directory"])
-    _set_backgrounds(spec)
     scene = bpy.context.scene
+    with exit_on_user_error():
+        import_cameras(scene, str(spec["calibration"]), up_axis=UP_AXIS, report=report)
+        if "mapping" in spec:
+            import_footage(scene, mapping=spec["mapping"], offsets=spec["offsets"], report=report)
+        else:
+            import_footage(scene, directory=spec["directory"], report=report)
+    _set_backgrounds(spec)
     if spec.get("fps"):
         scene.render.fps, scene.render.fps_base = max(1, round(spec["fps"])), max(1, round(spec["fps"])) / spec["fps"]
     if frames:
@@ -103,6 +108,8 @@ def prepare_scene(spec: dict, frames: str = "") -> tuple[int, int]:
 def run(args: argparse.Namespace) -> int:
     import bpy
 
+    from ..adapters.tracking import track_armature
+
     problem = ring_coupling_problem(args.ring_coupling)
     if problem:
         log(f"drapecap track: {problem}")
@@ -114,9 +121,12 @@ def run(args: argparse.Namespace) -> int:
     log(f"drapecap track: frames {a}-{b}, {len([o for o in scene.objects if o.type == 'CAMERA'])} cameras")
     skirt = "" if args.no_cloth else spec.get("skirt", "")
     out = Path(args.out).resolve()
-    run_operator(bpy.ops.drapecap.track, armature=spec["armature"], body=spec["body"], frame_start=a, frame_end=b,
-                 bone_map=args.bone_map, use_segmentation=not args.no_segmentation, skirt=skirt,
-                 cache_path=str(skirt_cache_path(out, skirt)) if skirt else "", ring_coupling=args.ring_coupling)
+    with exit_on_user_error():
+        job = track_armature(scene, spec["armature"], spec["body"], frame_start=a, frame_end=b, bone_map=args.bone_map,
+                             use_segmentation=not args.no_segmentation, skirt=skirt,
+                             cache_path=str(skirt_cache_path(out, skirt)) if skirt else "",
+                             ring_coupling=args.ring_coupling)
+    run_job_or_exit(job, "tracking")
     elapsed = time.perf_counter() - start
     path = save_blend(args.out)
     log(f"drapecap track: wrote {path} ({b - a + 1} frames in {elapsed:.1f} s, {elapsed / (b - a + 1):.2f} s/frame)")
@@ -134,14 +144,14 @@ def _set_backgrounds(spec: dict) -> None:
     """Record each camera's clean plate (take: background/<camera>.png) on its camera object."""
     import bpy
 
-    from ..operators.import_footage import scene_cameras
-    from ..operators.track_session import PROP_BACKGROUND
+    from ..adapters import custom_properties as props
+    from ..adapters.scene_cameras import scene_cameras
 
     for obj in scene_cameras(bpy.context.scene):
-        name = str(obj.get("drapecap_camera", obj.name))
+        name = str(obj.get(props.CAMERA_NAME, obj.name))
         path = spec.get("backgrounds", {}).get(name)
         if path is None and spec.get("background_dir"):
             candidate = Path(spec["background_dir"]) / f"{name}.png"
             path = str(candidate) if candidate.is_file() else None
         if path:
-            obj[PROP_BACKGROUND] = path
+            obj[props.BACKGROUND] = path

@@ -4,20 +4,8 @@ from __future__ import annotations
 
 import bpy
 
-from ..core.cloth import DrapeParams
-from ..core.rig.pose_bones import bone_locals
-from ..core.tracker.settings import TrackerSettings
-from ..core.tracker.track import TrackingError, track
-from .generator_runner import GeneratorOperatorMixin, UserError
-from ..core.tracker.frame import wind_heading
-from .rig_data import read_chain_pose, read_rest_shape, write_pose_keyframes
-from .skirt_cache import SkirtCache, default_cache_path
-from .track_session import build_session
-
-PROP_CONFIDENCE = "drapecap_confidence"
-PROP_ERROR = "drapecap_silhouette_error"
-PROP_WIND_HEADING = "drapecap_wind_heading"  # degrees in the pelvis frame: 0 towards the back, 90 the right
-PROP_WIND_FORCE = "drapecap_wind_force"  # degrees of swing (0: no wind)
+from ..adapters.operator_runner import GeneratorOperatorMixin
+from ..adapters.tracking import track_armature
 
 
 class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
@@ -52,69 +40,15 @@ class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
                     "instead of 4) at 2-3 times the draping time")
 
     def start(self, context):
-        scene = context.scene
-        start = self.frame_start or scene.frame_start
-        end = self.frame_end or scene.frame_end
-        self._arm = bpy.data.objects.get(self.armature)
-        self._session = build_session(scene, self.armature, self.body, start, end, self.bone_map, self.skirt,
-                                      drape_params=DrapeParams(ring_coupling_every=self.ring_coupling))
-        s = self._session
-        self._cache = None
-        if s.model.skirt is not None:
-            skirt = bpy.data.objects[self.skirt]
-            rest, _ = read_rest_shape(skirt, self._arm)
-            self._cache = SkirtCache(skirt, s.model.skirt, rest, self.cache_path or default_cache_path(skirt), start)
-        start_pose = read_chain_pose(self._arm, s.subject, frame=start) if self.use_armature_pose else None
-        settings = TrackerSettings(segment=self.use_segmentation, icp_iterations=self.icp_iterations)
-        if not self.use_segmentation and any(p is None for p in s.plates):
-            s.close()
-            raise UserError("tracking without segmentation needs a background plate for every camera")
-        if self._cache is not None:
-            try:
-                self._cache.open()
-            except UserError:
-                s.close()
-                raise
         self._interactive = not bpy.app.background
-        self._frames_done: list[int] = []
-        gen = track(s.model, s.cameras, s.read_images, s.frames, settings, plates=s.plates, start_pose=start_pose,
-                    report_pending=True)
-        return _reporting(gen), len(s.frames)
+        return track_armature(context.scene, self.armature, self.body, skirt=self.skirt, cache_path=self.cache_path,
+                              frame_start=self.frame_start, frame_end=self.frame_end, bone_map=self.bone_map,
+                              use_armature_pose=self.use_armature_pose, use_segmentation=self.use_segmentation,
+                              icp_iterations=self.icp_iterations, ring_coupling=self.ring_coupling)
 
-    def consume(self, context, result) -> None:
-        s = self._session
-        fk = s.model.chain.forward(result.pose)
-        write_pose_keyframes(self._arm, bone_locals(s.subject, fk), result.frame)
-        self._arm[PROP_CONFIDENCE] = result.confidence
-        self._arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=result.frame, group="DrapeCap")
-        self._arm[PROP_ERROR] = result.error
-        self._arm.keyframe_insert(f'["{PROP_ERROR}"]', frame=result.frame, group="DrapeCap")
-        if self._cache is not None and result.skirt is not None:
-            self._cache.append(result.frame, result.skirt.result.positions)
-            wind = result.skirt.wind
-            self._arm[PROP_WIND_HEADING] = wind_heading(wind) if wind is not None else 0.0
-            self._arm[PROP_WIND_FORCE] = wind.force_deg if wind is not None else 0.0
-            for prop in (PROP_WIND_HEADING, PROP_WIND_FORCE):
-                self._arm.keyframe_insert(f'["{prop}"]', frame=result.frame, group="DrapeCap")
-        self._frames_done.append(result.frame)
-        t = result.timings
-        print(f"drapecap: frame {result.frame}: IoU {', '.join(f'{v:.3f}' for v in result.iou)}; "
-              f"{t.get('total', 0.0):.2f} s", flush=True)
+    def on_result(self, context, result) -> None:
         if self._interactive:
             context.scene.frame_set(result.frame)
-
-    def finish(self, context, cancelled: bool) -> None:
-        self._session.close()
-        if self._cache is not None:
-            self._cache.close()
-
-
-def _reporting(gen):
-    """Turn the tracker's own refusal into a UserError-like stop with a message."""
-    try:
-        yield from gen
-    except TrackingError as exc:
-        raise UserError(str(exc)) from None
 
 
 CLASSES = (DRAPECAP_OT_track,)

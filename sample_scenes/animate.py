@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from ..core.angles import BONES, rest_frames
 from ..core.angles.motion import Motion
-from ..operators.results import action_fcurves
+from ..adapters.animation import action_fcurves
 from .subject import bone_world_matrices
 
 # Cloth: a light cotton skirt (Blender's "Cotton" preset values, quality lowered for speed).

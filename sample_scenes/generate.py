@@ -22,7 +22,7 @@ from ..core.camera import Camera
 from ..core.take import (CameraFootage, TakeManifest, TakeTruth, atomic_directory, dumps_manifest,
                          write_angles_csv, write_skirt_vertices, write_text_atomic)
 from ..core.take.manifest import FRAME_FIELD, TAKE_FILE
-from ..operators.scene_cameras import create_camera_object
+from ..adapters.scene_cameras import create_camera_object
 from .animate import add_cloth, bake_cloth, keyframe_motion, simulate
 from .anthropometry import Anthropometry, SkirtSpec
 from .degrade import NOISES, corrupt_frames, degrade

@@ -14,7 +14,7 @@ import cv2
 import numpy as np
 
 from ..core.camera import Camera
-from ..operators.scene_cameras import apply_camera_resolution, create_camera_object
+from ..adapters.scene_cameras import apply_camera_resolution, create_camera_object
 from .distortion import apply_distortion, distortion_maps, overscan_camera, supersampled
 
 RENDER_COLLECTION = "drapecap_render_cameras"

@@ -44,7 +44,7 @@ def keyed_walk(scene, n: int, tracked=None, body: bool = False, confidence=lambd
     """The generator's armature (with its skinned body if ``body``) keyed with the procedural walk on frames
     1..n at 60 fps; on the ``tracked`` frames (default: all) the confidence ``confidence(f)`` is keyed, and the
     silhouette error ``error`` when given."""
-    from drapecap.operators.track import PROP_CONFIDENCE, PROP_ERROR
+    from drapecap.adapters import custom_properties as props
     from drapecap.sample_scenes.animate import keyframe_motion
     from drapecap.sample_scenes.anthropometry import Anthropometry
     from drapecap.sample_scenes.motions import walk
@@ -56,9 +56,9 @@ def keyed_walk(scene, n: int, tracked=None, body: bool = False, confidence=lambd
     arm = build_subject(shape, None, scene.collection).armature if body else build_armature(shape, scene.collection)
     keyframe_motion(arm, walk(n, shape), 1)
     for f in tracked if tracked is not None else range(1, n + 1):
-        arm[PROP_CONFIDENCE] = confidence(f)
-        arm.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=f)
+        arm[props.CONFIDENCE] = confidence(f)
+        arm.keyframe_insert(f'["{props.CONFIDENCE}"]', frame=f)
         if error is not None:
-            arm[PROP_ERROR] = error
-            arm.keyframe_insert(f'["{PROP_ERROR}"]', frame=f)
+            arm[props.SILHOUETTE_ERROR] = error
+            arm.keyframe_insert(f'["{props.SILHOUETTE_ERROR}"]', frame=f)
     return arm

@@ -190,14 +190,6 @@ class TestSteps:
         assert STEP_NAMES == ("track", "filter", "blend", "bvh", "angles", "fbx", "report", "overlays")
 
 
-class TestOperatorClassName:
-    def test_idname_to_registered_class(self):
-        from drapecap.cli.batch_steps import operator_class_name
-
-        assert operator_class_name("drapecap.export_fbx") == "DRAPECAP_OT_export_fbx"
-        assert operator_class_name("export_anim.bvh") == "EXPORT_ANIM_OT_bvh"
-
-
 FAKE_WORKER = r"""
 import json, sys
 from pathlib import Path

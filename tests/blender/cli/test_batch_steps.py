@@ -9,8 +9,7 @@ import pytest
 bpy = pytest.importorskip("bpy")
 
 from drapecap.cli.batch import BatchSettings  # noqa: E402
-from drapecap.cli.batch_steps import (STEPS_FILE, Step, StepError, TakeJob, call_operator,  # noqa: E402
-                                      operator_available, run_steps)
+from drapecap.cli.batch_steps import STEPS_FILE, Step, StepError, TakeJob, run_steps  # noqa: E402
 from drapecap.core.take import read_angles_csv  # noqa: E402
 
 
@@ -40,12 +39,6 @@ class TestRunSteps:
         assert list(frames) == [13, 14]
         assert json.loads((j.out / STEPS_FILE).read_text()) == {"steps": status, "frames": [13, 14]}
 
-    def test_step_without_its_operator_is_skipped(self, take, tmp_path):
-        j = job(take, tmp_path / "out")
-        steps = (Step("later", ("later.txt",), lambda _job: None, "drapecap.not_there_yet"),)
-        assert run_steps(j, steps) == {"later": "skipped: operator drapecap.not_there_yet is not available in "
-                                                "this version"}
-
     def test_missing_output_fails_the_step(self, take, tmp_path):
         j = job(take, tmp_path / "out")
         steps = (Step("writes", ("a.txt",), lambda jb: (jb.out / "a.txt").write_text("a") and None),
@@ -53,21 +46,3 @@ class TestRunSteps:
         with pytest.raises(StepError, match=rf"step forgets: b.txt not written to {j.out}"):
             run_steps(j, steps)
         assert not (j.out / STEPS_FILE).exists()
-
-
-class TestCallOperator:
-    def test_passes_only_the_operators_options(self, registered):
-        assert call_operator("wm.read_homefile", use_empty=True, use_factory_startup=True, armature="x") == \
-            ["armature"]
-        assert len(bpy.data.objects) == 0
-
-    def test_operator_error_exits(self, registered, capsys):
-        with pytest.raises(SystemExit):
-            call_operator("drapecap.filter_curves", armature="no_such_armature")
-        assert "no object named 'no_such_armature'" in capsys.readouterr().err
-
-
-class TestOperatorAvailable:
-    def test_registered_and_not(self, registered):
-        assert operator_available("drapecap.track") and operator_available("drapecap.export_bvh")
-        assert not operator_available("drapecap.not_there_yet")

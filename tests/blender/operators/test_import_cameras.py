@@ -13,8 +13,8 @@ from mathutils import Vector  # noqa: E402
 
 from drapecap.core.blender_camera import blender_normalized_to_pixels  # noqa: E402
 from drapecap.core.calibration import load_calibration  # noqa: E402
-from drapecap.operators.import_cameras import CAMERA_COLLECTION  # noqa: E402
-from drapecap.operators.scene_cameras import apply_camera_resolution, camera_from_object  # noqa: E402
+from drapecap.adapters.camera_import import CAMERA_COLLECTION  # noqa: E402
+from drapecap.adapters.scene_cameras import apply_camera_resolution, camera_from_object  # noqa: E402
 
 from ..conftest import scene_snapshot  # noqa: E402
 

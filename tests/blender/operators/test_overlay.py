@@ -56,7 +56,7 @@ def open_truth(path: Path):
     """truth.blend (armature, body, baked cloth skirt, DrapeCap cameras) with the take's footage imported;
     the camera objects take the take's calibration.toml (which the strong-lens copy changes)."""
     from drapecap.core.calibration.load import load_calibration
-    from drapecap.operators.scene_cameras import write_camera
+    from drapecap.adapters.scene_cameras import write_camera
 
     m = read_manifest(path)
     bpy.ops.wm.open_mainfile(filepath=str(path / m.truth.blend))
@@ -135,8 +135,8 @@ class TestRenderOverlays:
         """With k1 = -0.3 both paths still match the truth, and clearly better than drawing without the
         distortion (which still reaches IoU ~0.97: the subject stays near the image centre)."""
         from drapecap.core.overlay import draw_overlay
-        from drapecap.operators.overlay import mesh_reader
-        from drapecap.operators.scene_cameras import camera_from_object
+        from drapecap.adapters.overlay import mesh_reader
+        from drapecap.adapters.scene_cameras import camera_from_object
 
         path, truth = strong_take
         m = open_truth(path)
@@ -168,8 +168,8 @@ class TestRenderOverlays:
         to a fraction of the half pixel a convention error would cost. Measured: pinhole 1 differing pixel
         of 17442, shift (0.004, 0.005) px; with the lens 44 of 16542, shift (0.058, 0.003) px (the bilinear
         remap of the render's aliased edge pixels)."""
-        from drapecap.operators.overlay import WorkbenchDrawer
-        from drapecap.operators.scene_cameras import create_camera_object
+        from drapecap.adapters.overlay import WorkbenchDrawer
+        from drapecap.adapters.scene_cameras import create_camera_object
 
         K = np.array([[260.0, 0, 161.3], [0, 260.0, 118.6], [0, 0, 1]])
         cam = Camera("cam_t", K, np.array(dist), np.eye(3), np.zeros(3), (320, 240))
@@ -198,7 +198,7 @@ class TestRenderOverlays:
         assert "tri_overlay" not in bpy.data.objects and "cam_t_overlay" not in bpy.data.objects
 
     def test_cancel_keeps_the_frames_written_and_writes_no_video(self, take, tmp_path, monkeypatch):
-        import drapecap.operators.overlay as overlay_module
+        import drapecap.adapters.overlay as overlay_module
 
         real = overlay_module.overlay_frames
 
@@ -222,7 +222,7 @@ class TestRenderOverlays:
         assert render_state(bpy.context.scene) == before
 
     def test_default_objects_are_the_body_and_the_meshes_its_armature_deforms(self, take):
-        from drapecap.operators.overlay import default_objects
+        from drapecap.adapters.overlay import default_objects
 
         path, _ = take
         m = open_truth(path)
@@ -248,7 +248,7 @@ class TestRenderOverlays:
         assert not (tmp_path / "bad").exists()
 
     def test_a_lens_the_render_cannot_cover_is_refused_before_anything_is_written(self, take, tmp_path):
-        from drapecap.operators.scene_cameras import camera_from_object, write_camera
+        from drapecap.adapters.scene_cameras import camera_from_object, write_camera
 
         m = open_truth(take[0])
         obj = bpy.data.objects["cam_02"]
@@ -273,7 +273,7 @@ class TestMeshReader:
     def test_a_mesh_cache_skirt_is_read_at_each_frame_in_world_metres(self, scene, tmp_path):
         """The tracker writes the draped skirt as a Mesh Cache (.pc2): the overlay draws the cached shape."""
         from drapecap.core.meshcache import PC2Writer
-        from drapecap.operators.overlay import mesh_reader
+        from drapecap.adapters.overlay import mesh_reader
 
         me = bpy.data.meshes.new("skirt")
         me.from_pydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], [], [(0, 1, 2, 3)])

@@ -113,7 +113,7 @@ def tracked_take(tmp_path_factory, registered):
 class TestTrackedTake:
     def test_report_matches_evaluate_and_fbx_keeps_knees(self, tracked_take, tmp_path):
         from drapecap.cli.evaluate import evaluate_poses
-        from drapecap.operators.rig_data import load_subject, read_chain_pose
+        from drapecap.adapters.rig_data import load_subject, read_chain_pose
 
         spec, prepare_scene = tracked_take
         a, b = prepare_scene(spec)

@@ -29,10 +29,10 @@ from drapecap.core.rig.pose_bones import bone_locals  # noqa: E402
 from drapecap.core.rig.retarget import plan_retarget  # noqa: E402
 from drapecap.core.rig.subject_chain import build_subject_chain  # noqa: E402
 from drapecap.core.tracker.metrics import chain_angles_deg  # noqa: E402
-from drapecap.operators.results import action_fcurves  # noqa: E402
-from drapecap.operators.retarget import rest_offsets_deg  # noqa: E402
-from drapecap.operators.rig_data import read_armature, read_chain_pose, write_pose_keyframes  # noqa: E402
-from drapecap.operators.track import PROP_CONFIDENCE  # noqa: E402
+from drapecap.adapters.animation import action_fcurves  # noqa: E402
+from drapecap.adapters.retarget import rest_offsets_deg  # noqa: E402
+from drapecap.adapters.rig_data import read_armature, read_chain_pose, write_pose_keyframes  # noqa: E402
+from drapecap.adapters import custom_properties as props  # noqa: E402
 
 _spec = importlib.util.spec_from_file_location(
     "retarget_rigs", Path(__file__).resolve().parents[2] / "core" / "rig" / "test_retarget.py")
@@ -70,8 +70,8 @@ def keyed_source(scene) -> bpy.types.Object:
     sub = build_subject_chain(read_armature(obj))
     for i, x in enumerate(rigs.source_motion(sub, N)):
         write_pose_keyframes(obj, bone_locals(sub, sub.chain.forward(x)), FIRST + i)
-        obj[PROP_CONFIDENCE] = 1.0
-        obj.keyframe_insert(f'["{PROP_CONFIDENCE}"]', frame=FIRST + i)
+        obj[props.CONFIDENCE] = 1.0
+        obj.keyframe_insert(f'["{props.CONFIDENCE}"]', frame=FIRST + i)
     return obj
 
 

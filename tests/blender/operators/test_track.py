@@ -12,8 +12,8 @@ bpy = pytest.importorskip("bpy")
 from drapecap.cli.track import prepare_scene, resolve_inputs  # noqa: E402
 from drapecap.core.take import read_angles_csv  # noqa: E402
 from drapecap.core.tracker.metrics import angle_errors, chain_angles_deg  # noqa: E402
-from drapecap.operators.results import action_fcurves  # noqa: E402
-from drapecap.operators.rig_data import load_subject, read_chain_pose  # noqa: E402
+from drapecap.adapters.animation import action_fcurves  # noqa: E402
+from drapecap.adapters.rig_data import load_subject, read_chain_pose  # noqa: E402
 
 from ..conftest import scene_snapshot  # noqa: E402
 
@@ -67,7 +67,7 @@ class TestTrackOperator:
         assert all(v == [a, a + 1] for v in first.values())
 
     def test_cancel_keeps_tracked_frames(self, walk_take, monkeypatch):
-        import drapecap.operators.track as track_module
+        import drapecap.adapters.tracking as track_module
 
         real = track_module.track
 
@@ -86,7 +86,7 @@ class TestTrackOperator:
 
     def test_cancel_while_the_start_is_undecided_keeps_the_frames(self, walk_take, monkeypatch):
         """ESC while the automatic start's hypotheses are still tracked side by side (nothing yielded yet)."""
-        import drapecap.operators.track as track_module
+        import drapecap.adapters.tracking as track_module
         from drapecap.core.jobs import Pending
 
         real = track_module.track

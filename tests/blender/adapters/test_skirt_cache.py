@@ -13,8 +13,9 @@ bpy = pytest.importorskip("bpy")
 from drapecap.cli.blender_session import save_blend  # noqa: E402
 from drapecap.cli.track import prepare_scene, resolve_inputs  # noqa: E402
 from drapecap.core.meshcache import read_pc2  # noqa: E402
-from drapecap.operators.results import action_fcurves  # noqa: E402
-from drapecap.operators.skirt_cache import MODIFIER_NAME, PROP_DISABLED  # noqa: E402
+from drapecap.adapters.animation import action_fcurves  # noqa: E402
+from drapecap.adapters import custom_properties as props
+from drapecap.adapters.skirt_cache import MODIFIER_NAME  # noqa: E402
 
 from ..conftest import scene_snapshot  # noqa: E402
 
@@ -60,7 +61,7 @@ class TestTrackWithSkirt:
         # the skirt's own deformers are off (they would move the cached shape again), and recorded
         others = [m for m in skirt.modifiers if m.name != MODIFIER_NAME]
         assert others and not any(m.show_viewport or m.show_render for m in others)
-        assert set(skirt[PROP_DISABLED].split(", ")) == {m.name for m in others}
+        assert set(skirt[props.DISABLED_MODIFIERS].split(", ")) == {m.name for m in others}
         # what Blender shows at each frame is the cached (draped) shape, in world space
         M = np.array(skirt.matrix_world)
         for i, frame in enumerate((a, a + 1)):
@@ -94,7 +95,7 @@ class TestTrackWithSkirt:
 class TestRingCouplingOption:
     def test_session_drapes_with_the_given_parameters(self, skirt_take):
         from drapecap.core.cloth import DrapeParams
-        from drapecap.operators.track_session import build_session
+        from drapecap.adapters.track_session import build_session
 
         spec, a, b = prepared(skirt_take)
         default = build_session(bpy.context.scene, spec["armature"], spec["body"], a, a, skirt_name=spec["skirt"])

@@ -5,7 +5,7 @@ user's own mesh, UVs and materials: every vertex of the skirt mesh follows the d
 through its fractional grid coordinates (core/cloth/transfer.py), found once in the rest pose. The cache
 is written frame by frame, so a cancelled run keeps a valid cache of the frames tracked. The skirt's
 other deforming modifiers (Armature, Cloth, ...) would move the cached shape again: they are switched
-off, and their names kept in the custom property ``drapecap_disabled_modifiers``.
+off, and their names kept in the custom property ``custom_properties.DISABLED_MODIFIERS``.
 """
 
 from __future__ import annotations
@@ -19,10 +19,10 @@ from ..core.cloth.frame import transform_points
 from ..core.cloth.transfer import GridCoordinates, grid_coordinates, interpolate_grid
 from ..core.meshcache import PC2Writer
 from ..core.tracker.skirt_model import SkirtModel
-from .generator_runner import UserError
+from . import custom_properties as props
+from .jobs import UserError
 
 MODIFIER_NAME = "DrapeCap Skirt"
-PROP_DISABLED = "drapecap_disabled_modifiers"
 _DEFORMERS = {"ARMATURE", "CLOTH", "MESH_CACHE", "SURFACE_DEFORM", "MESH_DEFORM", "LATTICE", "HOOK",
               "SOFT_BODY", "SHRINKWRAP", "CORRECTIVE_SMOOTH", "LAPLACIANDEFORM", "SIMPLE_DEFORM", "WARP", "WAVE"}
 
@@ -71,8 +71,8 @@ class SkirtCache:
                 mod.show_viewport = mod.show_render = False
                 disabled.append(mod.name)
         if disabled:
-            self.skirt[PROP_DISABLED] = ", ".join(sorted(set(disabled) | set(
-                filter(None, str(self.skirt.get(PROP_DISABLED, "")).split(", ")))))
+            self.skirt[props.DISABLED_MODIFIERS] = ", ".join(sorted(set(disabled) | set(
+                filter(None, str(self.skirt.get(props.DISABLED_MODIFIERS, "")).split(", ")))))
         mod = self.skirt.modifiers.get(MODIFIER_NAME) or self.skirt.modifiers.new(MODIFIER_NAME, "MESH_CACHE")
         mod.cache_format = "PC2"
         mod.filepath = self.path

@@ -12,19 +12,11 @@ from mathutils import Matrix
 
 from ..core.blender_camera import blender_params
 from ..core.camera import Camera
+from . import custom_properties as props
+from .jobs import UserError
 
-PROP_K = "drapecap_K"
-PROP_DIST = "drapecap_dist"
-PROP_SIZE = "drapecap_size"
-PROP_FISHEYE = "drapecap_fisheye"
-PROP_NAME = "drapecap_camera"
-PROP_SOURCE = "drapecap_source"
-PROP_R = "drapecap_R"
-PROP_T = "drapecap_t"
 # matrix_world is single precision: a stored double-precision pose within this of it is used as is.
 POSE_MATCH_TOLERANCE = 1e-5
-
-CLASSES: tuple = ()
 
 
 def create_camera_object(cam: Camera, collection: bpy.types.Collection, scene: bpy.types.Scene | None = None,
@@ -56,21 +48,26 @@ def write_camera(obj: bpy.types.Object, cam: Camera, source: str = "") -> None:
     data.clip_end = 1000.0
     obj.rotation_mode = "QUATERNION"
     obj.matrix_world = Matrix(p.matrix_world.tolist())
-    obj[PROP_NAME] = cam.name
-    obj[PROP_K] = [float(v) for v in cam.K.reshape(-1)]
-    obj[PROP_DIST] = [float(v) for v in cam.dist.reshape(-1)]
-    obj[PROP_SIZE] = [int(cam.size[0]), int(cam.size[1])]
-    obj[PROP_FISHEYE] = bool(cam.fisheye)
-    obj[PROP_R] = [float(v) for v in cam.R.reshape(-1)]
-    obj[PROP_T] = [float(v) for v in cam.t.reshape(-1)]
+    obj[props.CAMERA_NAME] = cam.name
+    obj[props.CAMERA_K] = [float(v) for v in cam.K.reshape(-1)]
+    obj[props.CAMERA_DIST] = [float(v) for v in cam.dist.reshape(-1)]
+    obj[props.CAMERA_SIZE] = [int(cam.size[0]), int(cam.size[1])]
+    obj[props.CAMERA_FISHEYE] = bool(cam.fisheye)
+    obj[props.CAMERA_R] = [float(v) for v in cam.R.reshape(-1)]
+    obj[props.CAMERA_T] = [float(v) for v in cam.t.reshape(-1)]
     if source:
-        obj[PROP_SOURCE] = source
+        obj[props.CAMERA_SOURCE] = source
     # Aspect is per scene in Blender; keep this camera's so it can be applied when it renders.
-    obj["drapecap_pixel_aspect"] = [float(p.pixel_aspect_x), float(p.pixel_aspect_y)]
+    obj[props.CAMERA_PIXEL_ASPECT] = [float(p.pixel_aspect_x), float(p.pixel_aspect_y)]
 
 
 def is_drapecap_camera(obj: bpy.types.Object) -> bool:
-    return obj is not None and obj.type == "CAMERA" and PROP_K in obj
+    return obj is not None and obj.type == "CAMERA" and props.CAMERA_K in obj
+
+
+def scene_cameras(scene: bpy.types.Scene) -> list[bpy.types.Object]:
+    """DrapeCap camera objects in the scene, by name."""
+    return sorted((o for o in scene.objects if is_drapecap_camera(o)), key=lambda o: o.name)
 
 
 def camera_from_object(obj: bpy.types.Object, update: bool = True) -> Camera:
@@ -87,28 +84,37 @@ def camera_from_object(obj: bpy.types.Object, update: bool = True) -> Camera:
     rot = M[:3, :3] / np.linalg.norm(M[:3, :3], axis=0)
     R = (rot @ np.diag([1.0, -1.0, -1.0])).T
     t = -R @ M[:3, 3]
-    if PROP_R in obj and PROP_T in obj:
-        R0 = np.array(list(obj[PROP_R]), dtype=np.float64).reshape(3, 3)
-        t0 = np.array(list(obj[PROP_T]), dtype=np.float64)
+    if props.CAMERA_R in obj and props.CAMERA_T in obj:
+        R0 = np.array(list(obj[props.CAMERA_R]), dtype=np.float64).reshape(3, 3)
+        t0 = np.array(list(obj[props.CAMERA_T]), dtype=np.float64)
         scale = max(1.0, float(np.linalg.norm(M[:3, 3])))
         if np.abs(R0 - R).max() < POSE_MATCH_TOLERANCE and np.abs(t0 - t).max() < POSE_MATCH_TOLERANCE * scale:
             R, t = R0, t0  # the object was not moved since import: keep the exact calibration
-    dist = np.array(list(obj[PROP_DIST]), dtype=np.float64)
-    return Camera(name=str(obj.get(PROP_NAME, obj.name)), K=np.array(list(obj[PROP_K])), dist=dist,
-                  R=R, t=t, size=tuple(int(v) for v in obj[PROP_SIZE]), fisheye=bool(obj[PROP_FISHEYE]))
+    dist = np.array(list(obj[props.CAMERA_DIST]), dtype=np.float64)
+    return Camera(name=str(obj.get(props.CAMERA_NAME, obj.name)), K=np.array(list(obj[props.CAMERA_K])), dist=dist,
+                  R=R, t=t, size=tuple(int(v) for v in obj[props.CAMERA_SIZE]), fisheye=bool(obj[props.CAMERA_FISHEYE]))
 
 
 def apply_camera_resolution(scene: bpy.types.Scene, obj: bpy.types.Object) -> None:
     """Set the scene's render size and pixel aspect to this camera's own (Blender has one per scene)."""
     if not is_drapecap_camera(obj):
         return
-    w, h = (int(v) for v in obj[PROP_SIZE])
-    ax, ay = (float(v) for v in obj.get("drapecap_pixel_aspect", (1.0, 1.0)))
+    w, h = (int(v) for v in obj[props.CAMERA_SIZE])
+    ax, ay = (float(v) for v in obj.get(props.CAMERA_PIXEL_ASPECT, (1.0, 1.0)))
     r = scene.render
     if (r.resolution_x, r.resolution_y, r.resolution_percentage) != (w, h, 100):
         r.resolution_x, r.resolution_y, r.resolution_percentage = w, h, 100
     if abs(r.pixel_aspect_x - ax) > 1e-9 or abs(r.pixel_aspect_y - ay) > 1e-9:
         r.pixel_aspect_x, r.pixel_aspect_y = ax, ay
+
+
+def look_through(scene: bpy.types.Scene, camera: str) -> None:
+    """Make the DrapeCap camera object named ``camera`` the scene camera, with its own render size and pixel aspect."""
+    obj = bpy.data.objects.get(camera)
+    if not is_drapecap_camera(obj):
+        raise UserError(f"'{camera}' is not a DrapeCap camera")
+    scene.camera = obj
+    apply_camera_resolution(scene, obj)
 
 
 @bpy.app.handlers.persistent

@@ -1,6 +1,6 @@
 """bpy side of the subject model: armatures and skinned meshes -> core.rig data; chain poses -> keyframes.
 
-Helpers only (no operators). Reading uses the evaluated depsgraph, because ``matrix_world`` and pose
+Reading uses the evaluated depsgraph, because ``matrix_world`` and pose
 matrices of the original objects are stale after a script changes them until the depsgraph is
 evaluated.
 """
@@ -19,8 +19,6 @@ from ..core.rig.pose_bones import pose_from_bone_matrices
 from ..core.kinematics.skinning import Skin
 from ..core.rig.skin import SkinnedMesh, subject_skin
 from ..core.rig.subject_chain import SubjectChain, build_subject_chain
-
-CLASSES: tuple = ()
 
 _ROTATION_PATHS = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}
 

@@ -9,7 +9,7 @@ bpy = pytest.importorskip("bpy")
 import cv2  # noqa: E402
 
 from drapecap.core.camera import Camera, look_at  # noqa: E402
-from drapecap.operators.scene_cameras import apply_camera_resolution, create_camera_object  # noqa: E402
+from drapecap.adapters.scene_cameras import apply_camera_resolution, create_camera_object  # noqa: E402
 
 
 def add_square(center, normal, size):

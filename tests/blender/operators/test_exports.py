@@ -1,4 +1,5 @@
-"""operators/results.py: filter keyed curves in place, BVH round trip keeps knee flexion, angles CSV."""
+"""operators/exports.py: BVH and FBX round trips keep knee flexion, FBX bakes only the tracked frames (skinned
+meshes optional), angles CSV of the tracked frames, bad input writes nothing."""
 
 from __future__ import annotations
 
@@ -7,12 +8,11 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
-from drapecap.core.filtering import min_run_length  # noqa: E402
+from drapecap.adapters import custom_properties as props  # noqa: E402
+from drapecap.adapters.animation import action_fcurves, tracked_frames  # noqa: E402
+from drapecap.adapters.rig_data import load_subject, read_chain_pose  # noqa: E402
 from drapecap.core.take import read_angles_csv  # noqa: E402
 from drapecap.core.tracker.metrics import chain_angles_deg  # noqa: E402
-from drapecap.operators.results import action_fcurves, tracked_frames  # noqa: E402
-from drapecap.operators.rig_data import load_subject, read_chain_pose  # noqa: E402
-from drapecap.operators.track import PROP_CONFIDENCE  # noqa: E402
 
 from ..conftest import keyed_walk as shared_keyed_walk  # noqa: E402
 
@@ -24,108 +24,17 @@ def keyed_walk(scene, n: int = N) -> bpy.types.Object:
     return shared_keyed_walk(scene, n)
 
 
-def curve_keys(obj) -> dict[str, np.ndarray]:
-    """data_path[index] -> (K, 2) keyframe (frame, value)."""
-    return {f"{fc.data_path}[{fc.array_index}]": np.array([tuple(k.co) for k in fc.keyframe_points])
-            for fc in action_fcurves(obj)}
+def fbx_walk(scene, n: int, tracked: range | None = None, body: bool = False) -> bpy.types.Object:
+    """The walk keyed on frames 1..n (with the skinned body if ``body``); confidence 0.9 on ``tracked``."""
+    return shared_keyed_walk(scene, n, tracked=tracked, body=body, confidence=lambda f: 0.9)
 
 
 def knee_angles(arm, frames) -> np.ndarray:
+    """(F, 2) knee flexion L, R in degrees of the armature's chain on each frame."""
     subject, _ = load_subject(arm)
     poses = np.array([read_chain_pose(arm, subject, frame=f) for f in frames])
     a = chain_angles_deg(subject, poses)
     return np.stack([a["knee_flexion_L"], a["knee_flexion_R"]], axis=1)
-
-
-def add_jitter(arm, seed: int, scale: float) -> None:
-    rng = np.random.default_rng(seed)
-    for fc in action_fcurves(arm):
-        if fc.data_path.startswith("pose.bones") and "rotation" in fc.data_path:
-            for k in fc.keyframe_points:
-                k.co[1] += rng.normal(scale=scale)
-            fc.update()
-
-
-class TestFilterCurves:
-    def test_keeps_frames_and_confidence_and_removes_jitter(self, scene):
-        arm = keyed_walk(scene)
-        frames = list(range(FIRST, FIRST + N))
-        clean = knee_angles(arm, frames)
-        add_jitter(arm, seed=3, scale=0.01)
-        noisy = knee_angles(arm, frames)
-        before = curve_keys(arm)
-        assert bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0) == {"FINISHED"}
-        after = curve_keys(arm)
-        assert after.keys() == before.keys()
-        for path, keys in before.items():
-            assert np.array_equal(after[path][:, 0], keys[:, 0]), path  # same frames, no new keys
-        conf = f'["{PROP_CONFIDENCE}"][0]'
-        assert np.array_equal(after[conf], before[conf])
-        changed = [p for p in before if p != conf and not np.allclose(after[p][:, 1], before[p][:, 1])]
-        assert any("shin.L" in p for p in changed)
-        q = np.stack([after[f'pose.bones["shin.L"].rotation_quaternion[{i}]'][:, 1] for i in range(4)], axis=1)
-        assert np.allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-6)
-        smooth = knee_angles(arm, frames)
-        err_noisy = np.abs(noisy - clean)[5:-5].mean()
-        err_smooth = np.abs(smooth - clean)[5:-5].mean()
-        print(f"knee error vs the clean walk: jittered {err_noisy:.2f} deg, filtered {err_smooth:.2f} deg")
-        assert err_smooth < 0.5 * err_noisy
-
-    def test_gap_splits_runs_and_short_run_is_kept(self, scene):
-        arm = keyed_walk(scene)
-        add_jitter(arm, seed=4, scale=0.01)
-        short = min_run_length() - 1
-        cut = FIRST + N - short  # frames cut-2, cut-1 removed: the last run is one frame too short to filter
-        for fc in action_fcurves(arm):
-            for f in (cut - 1, cut - 2):
-                fc.keyframe_points.remove(next(k for k in fc.keyframe_points if k.co[0] == f))
-        before = curve_keys(arm)
-        bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0)
-        after = curve_keys(arm)
-        for path, keys in before.items():
-            assert np.array_equal(after[path][:, 0], keys[:, 0])
-            tail = keys[:, 0] >= cut
-            assert np.count_nonzero(tail) == short
-            assert np.array_equal(after[path][tail], keys[tail]), path
-        path = 'pose.bones["thigh.L"].rotation_quaternion[1]'
-        assert not np.allclose(after[path][:10, 1], before[path][:10, 1])
-
-    def test_euler_curves_filtered_per_channel(self, scene):
-        arm = keyed_walk(scene)
-        pb = arm.pose.bones["thigh.L"]
-        pb.rotation_mode = "XZY"
-        frames = np.arange(FIRST, FIRST + N)
-        clean = 0.5 * np.sin(2 * np.pi * frames / 60.0)  # 1 Hz, rad
-        noisy = clean + np.random.default_rng(5).normal(scale=0.02, size=N)
-        for f, v in zip(frames, noisy):
-            pb.rotation_euler = (v, 0.1, -0.2)
-            pb.keyframe_insert("rotation_euler", frame=int(f))
-        bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0)
-        keys = curve_keys(arm)
-        x = keys['pose.bones["thigh.L"].rotation_euler[0]']
-        assert np.array_equal(x[:, 0], frames)
-        # white noise keeps about sqrt(cut-off / Nyquist) = sqrt(6 / 30) = 0.45 of its amplitude
-        assert np.abs(x[5:-5, 1] - clean[5:-5]).mean() < 0.6 * np.abs(noisy - clean)[5:-5].mean()
-        assert np.allclose(keys['pose.bones["thigh.L"].rotation_euler[1]'][:, 1], 0.1, atol=1e-6)
-
-    def test_bad_input(self, scene):
-        arm = keyed_walk(scene, n=5)
-        before = curve_keys(arm)
-        with pytest.raises(RuntimeError, match="Nyquist"):
-            bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=40.0)
-        with pytest.raises(RuntimeError, match="no object named 'nope'"):
-            bpy.ops.drapecap.filter_curves(armature="nope", cutoff_hz=6.0)
-        empty = bpy.data.objects.new("bare", bpy.data.armatures.new("bare"))
-        scene.collection.objects.link(empty)
-        with pytest.raises(RuntimeError, match="'bare' has no keyed pose-bone"):
-            bpy.ops.drapecap.filter_curves(armature="bare", cutoff_hz=6.0)
-        fc = next(fc for fc in action_fcurves(arm) if fc.data_path == 'pose.bones["shin.R"].rotation_quaternion'
-                  and fc.array_index == 2)
-        fc.keyframe_points.remove(fc.keyframe_points[1])
-        with pytest.raises(RuntimeError, match=r"bone 'shin.R', rotation_quaternion: .*different frames"):
-            bpy.ops.drapecap.filter_curves(armature=arm.name, cutoff_hz=6.0)
-        after = curve_keys(arm)
-        assert all(np.array_equal(after[p], before[p]) for p in after if "shin.R" not in p)
 
 
 class TestExportBvh:
@@ -220,7 +129,7 @@ class TestTrackedTakeExport:
 class TestExportAnglesCsv:
     def test_writes_tracked_frames_only(self, scene, tmp_path):
         arm = keyed_walk(scene, n=8)
-        fc = next(fc for fc in action_fcurves(arm) if fc.data_path == f'["{PROP_CONFIDENCE}"]')
+        fc = next(fc for fc in action_fcurves(arm) if fc.data_path == f'["{props.CONFIDENCE}"]')
         fc.keyframe_points.remove(next(k for k in fc.keyframe_points if k.co[0] == 4))  # frame 4 not tracked
         frames = tracked_frames(arm)
         assert frames == [1, 2, 3, 5, 6, 7, 8]
@@ -257,3 +166,90 @@ def generator_angles(arm, frames) -> dict[str, np.ndarray]:
         bpy.context.scene.frame_set(f)
         rows.append(body_angles(bone_world_matrices(arm.evaluated_get(bpy.context.evaluated_depsgraph_get()))))
     return {c: np.array([r[c] for r in rows]) for c in rows[0]}
+
+
+def import_fbx(path) -> list[bpy.types.Object]:
+    """Import with Blender's importer, keys on the frames they were written on; returns the new objects."""
+    names = set(bpy.data.objects.keys())
+    assert bpy.ops.import_scene.fbx(filepath=str(path), anim_offset=0.0) == {"FINISHED"}
+    return sorted((bpy.data.objects[n] for n in set(bpy.data.objects.keys()) - names), key=lambda o: o.name)
+
+
+def bone_key_frames(obj) -> set[float]:
+    return {k.co[0] for fc in action_fcurves(obj) if fc.data_path.startswith("pose.bones") for k in fc.keyframe_points}
+
+
+class TestExportFbx:
+    def test_round_trip_keeps_knee_flexion_in_a_fresh_scene(self, scene, tmp_path):
+        arm = fbx_walk(scene, n=20)
+        frames = list(range(FIRST, FIRST + 20))
+        original = knee_angles(arm, frames)
+        path = tmp_path / "walk.fbx"
+        assert bpy.ops.drapecap.export_fbx(armature=arm.name, filepath=str(path)) == {"FINISHED"}
+        assert path.is_file() and not list(tmp_path.glob(".partial-*"))
+        bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)  # a fresh scene
+        fresh = bpy.context.scene
+        fresh.render.fps, fresh.render.fps_base = 60, 1.0
+        (imported,) = import_fbx(path)
+        assert imported.type == "ARMATURE"
+        back = knee_angles(imported, frames)
+        err = np.abs(back - original)
+        print(f"FBX round trip knee flexion error: worst {err.max():.2e} deg (frame {frames[err.max(1).argmax()]}) "
+              f"over {len(frames)} frames")
+        assert np.ptp(original) > 30.0  # the walk really bends the knees
+        assert err.max() < 0.5
+
+    def test_only_tracked_frames_and_scene_restored(self, scene, tmp_path):
+        arm = fbx_walk(scene, n=12, tracked=range(4, 10))
+        other = bpy.data.objects.new("other", None)
+        scene.collection.objects.link(other)
+        arm.select_set(False)
+        other.select_set(True)
+        bpy.context.view_layer.objects.active = other
+        scene.frame_set(2)
+        path = tmp_path / "part"  # the extension is added
+        assert bpy.ops.drapecap.export_fbx(armature=arm.name, filepath=str(path)) == {"FINISHED"}
+        assert (scene.frame_start, scene.frame_end, scene.frame_current) == (1, 12, 2)
+        assert bpy.context.view_layer.objects.active == other and other.select_get() and not arm.select_get()
+        (imported,) = import_fbx(tmp_path / "part.fbx")  # the armature only, not the empty
+        assert imported.type == "ARMATURE"
+        assert min(bone_key_frames(imported)) == 4 and max(bone_key_frames(imported)) == 9
+        err = np.abs(knee_angles(imported, range(4, 10)) - knee_angles(arm, range(4, 10)))
+        assert err.max() < 0.5
+
+    def test_skinned_meshes_optional_and_pose_mode_kept(self, scene, tmp_path):
+        arm = fbx_walk(scene, n=3, body=True)
+        bpy.context.view_layer.objects.active = arm
+        bpy.ops.object.mode_set(mode="POSE")
+        alone, both = tmp_path / "alone.fbx", tmp_path / "both.fbx"
+        assert bpy.ops.drapecap.export_fbx(armature=arm.name, filepath=str(alone)) == {"FINISHED"}
+        assert bpy.ops.drapecap.export_fbx(armature=arm.name, filepath=str(both), include_meshes=True) == {"FINISHED"}
+        assert arm.mode == "POSE"
+        bpy.ops.object.mode_set(mode="OBJECT")
+        assert [o.type for o in import_fbx(alone)] == ["ARMATURE"]
+        imported = import_fbx(both)
+        assert sorted(o.type for o in imported) == ["ARMATURE", "MESH"]
+        mesh = next(o for o in imported if o.type == "MESH")
+        assert any(m.type == "ARMATURE" and m.object in imported for m in mesh.modifiers)
+        from drapecap.sample_scenes.subject import BODY_NAME
+
+        assert len(mesh.data.vertices) == len(bpy.data.objects[BODY_NAME].data.vertices)
+
+    def test_bad_input_writes_nothing(self, scene, tmp_path):
+        arm = fbx_walk(scene, n=3)
+        with pytest.raises(RuntimeError, match="does not exist"):
+            bpy.ops.drapecap.export_fbx(armature=arm.name, filepath=str(tmp_path / "no" / "x.fbx"))
+        mesh = bpy.data.objects.new("plane", bpy.data.meshes.new("plane"))
+        scene.collection.objects.link(mesh)
+        with pytest.raises(RuntimeError, match="'plane' is not an armature"):
+            bpy.ops.drapecap.export_fbx(armature="plane", filepath=str(tmp_path / "x.fbx"))
+        with pytest.raises(RuntimeError, match="no object named 'nope'"):
+            bpy.ops.drapecap.export_fbx(armature="nope", filepath=str(tmp_path / "x.fbx"))
+        with pytest.raises(RuntimeError, match="is empty"):
+            bpy.ops.drapecap.export_fbx(armature=arm.name, filepath=str(tmp_path / "x.fbx"), frame_start=3,
+                                        frame_end=2)
+        untracked = bpy.data.objects.new("untracked", bpy.data.armatures.new("untracked"))
+        scene.collection.objects.link(untracked)
+        with pytest.raises(RuntimeError, match="'untracked' has no tracked frames"):
+            bpy.ops.drapecap.export_fbx(armature="untracked", filepath=str(tmp_path / "x.fbx"))
+        assert list(tmp_path.iterdir()) == []

@@ -1,9 +1,8 @@
-"""Everything ``drapecap.track`` needs, read from the scene and validated before any frame is tracked."""
+"""Everything tracking needs (``tracking.track_armature``), read from the scene and validated before any frame is tracked."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import bpy
 import cv2
@@ -11,7 +10,6 @@ import numpy as np
 
 from ..core.camera import Camera
 from ..core.cloth import DrapeParams
-from ..core.footage import FootageError, FootageSource, open_source
 from ..core.footage.fit import fit_to_calibration
 from ..core.rig import RigError
 from ..core.rig.bone_map import load_bone_map
@@ -20,12 +18,11 @@ from ..core.rig.skin import subject_skin
 from ..core.rig.subject_chain import SubjectChain, build_subject_chain
 from ..core.tracker.model import BodyModel
 from ..core.tracker.skirt_model import SkirtModel, skirt_model_from_mesh
-from .generator_runner import UserError
-from .import_footage import PROP_FOOTAGE, PROP_OFFSET, scene_cameras
+from . import custom_properties as props
+from .jobs import UserError
 from .rig_data import check_writable, read_armature, read_rest_shape, read_skinned_mesh
-from .scene_cameras import camera_from_object
-
-PROP_BACKGROUND = "drapecap_background"
+from .scene_cameras import camera_from_object, scene_cameras
+from .scene_footage import SceneFootage
 
 
 @dataclass
@@ -36,7 +33,7 @@ class TrackSession:
         subject: the armature's chain (roles, rest frames).
         model: the body the tracker poses and projects.
         cameras: calibrated cameras with footage, in a fixed order.
-        sources: one footage source per camera.
+        footage: the cameras' footage.
         plates: one clean background plate (RGB, calibrated size) or None per camera.
         frames: the frames to track.
     """
@@ -44,18 +41,16 @@ class TrackSession:
     subject: SubjectChain
     model: BodyModel
     cameras: list[Camera]
-    sources: list[FootageSource]
+    footage: SceneFootage
     plates: list[np.ndarray | None]
     frames: list[int]
 
     def read_images(self, frame: int) -> list[np.ndarray | None]:
         """One RGB frame per camera, at its calibrated size."""
-        return [fit_to_calibration(np.asarray(src.read_take_frame(frame)), cam.size)
-                for cam, src in zip(self.cameras, self.sources)]
+        return self.footage.read(frame)
 
     def close(self) -> None:
-        for src in self.sources:
-            src.close()
+        self.footage.close()
 
 
 def read_plate(path: str, cam: Camera) -> np.ndarray:
@@ -93,8 +88,8 @@ def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, fr
     body = bpy.data.objects.get(body_name)
     if body is None or body.type != "MESH":
         raise UserError(f"'{body_name}' is not a mesh object in this file")
-    cams = [o for o in scene_cameras(scene) if PROP_FOOTAGE in o]
-    without = [o.name for o in scene_cameras(scene) if PROP_FOOTAGE not in o]
+    cams = [o for o in scene_cameras(scene) if props.FOOTAGE in o]
+    without = [o.name for o in scene_cameras(scene) if props.FOOTAGE not in o]
     if without:
         raise UserError(f"cameras without footage: {', '.join(without)} (import footage for them, or delete them)")
     if len(cams) < 2:
@@ -111,25 +106,13 @@ def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, fr
     except (RigError, ValueError) as exc:
         raise UserError(str(exc)) from None
     cameras = [camera_from_object(o) for o in cams]
-    sources = []
+    frames = list(range(frame_start, frame_end + 1))
+    footage = SceneFootage(cams, cameras, frames)
     try:
-        for obj in cams:
-            src = open_source(obj[PROP_FOOTAGE], offset=int(obj.get(PROP_OFFSET, 0)))
-            sources.append(src)
-            first, last = src.take_frame_range
-            if frame_start < first or frame_end > last:
-                raise UserError(f"camera '{obj.name}': footage {Path(src.path).name} covers frames {first}-{last}, "
-                                f"shorter than the frame range {frame_start}-{frame_end}")
-    except FootageError as exc:
-        for src in sources:
-            src.close()
-        raise UserError(str(exc)) from None
+        plates = [read_plate(bpy.path.abspath(o[props.BACKGROUND]), c) if o.get(props.BACKGROUND) else None
+                  for o, c in zip(cams, cameras)]
     except UserError:
-        for src in sources:
-            src.close()
+        footage.close()
         raise
-    plates = [read_plate(bpy.path.abspath(o[PROP_BACKGROUND]), c) if o.get(PROP_BACKGROUND) else None
-              for o, c in zip(cams, cameras)]
     model = BodyModel(skin=skin, faces=np.asarray(mesh.triangles), bone_of_joint=dict(subject.roles), skirt=skirt)
-    return TrackSession(subject=subject, model=model, cameras=cameras, sources=sources, plates=plates,
-                        frames=list(range(frame_start, frame_end + 1)))
+    return TrackSession(subject=subject, model=model, cameras=cameras, footage=footage, plates=plates, frames=frames)

@@ -24,7 +24,7 @@ import pytest
 
 bpy = pytest.importorskip("bpy")
 
-from drapecap.cli.batch_steps import STEPS, operator_class_name  # noqa: E402
+from drapecap.cli.batch_steps import STEPS  # noqa: E402
 from drapecap.core.bvh import read_bvh  # noqa: E402
 from drapecap.core.take import read_angles_csv  # noqa: E402
 
@@ -176,12 +176,8 @@ class TestRerun:
         for name in ("tracked.blend", "motion.bvh", "angles.csv", "log.txt", "done.json"):
             assert name in marker["outputs"] and (folder / name).is_file(), name
         for step in STEPS:
-            status = marker["steps"][step.name]
-            available = not step.operator or hasattr(bpy.types, operator_class_name(step.operator))
-            assert status == ("done" if available else
-                              f"skipped: operator {step.operator} is not available in this version"), step.name
-            if available:
-                assert all((folder / p).exists() for p in step.outputs), step.name
+            assert marker["steps"][step.name] == "done", step.name
+            assert all((folder / p).exists() for p in step.outputs), step.name
         frames, _ = read_angles_csv(folder / "angles.csv")
         assert list(frames) == [13, 14]
         assert read_bvh(folder / "motion.bvh").motion.shape[0] == 2

@@ -12,7 +12,7 @@ bpy = pytest.importorskip("bpy")
 
 from drapecap.core.rig import (RigError, bone_locals, bone_rest_matrix, build_subject_chain,  # noqa: E402
                                find_roles, subject_skin)
-from drapecap.operators.rig_data import (load_subject, read_armature, read_chain_pose,  # noqa: E402
+from drapecap.adapters.rig_data import (load_subject, read_armature, read_chain_pose,  # noqa: E402
                                          read_pose_matrices, read_skinned_mesh, write_pose_keyframes)
 
 # The naming schemes and leg geometry of the core tests (a conftest module cannot be imported by name).
