@@ -33,7 +33,6 @@ class TrackJob(Job):
         self.armature, self.session, self.cache = armature, session, cache
         self.total = len(session.frames)
         self.warnings = []
-        self.frames_done: list[int] = []
         s = session
         self.items = _reporting(track(s.model, s.cameras, s.read_images, s.frames, settings, plates=s.plates,
                                       start_pose=start_pose, report_pending=True))
@@ -54,7 +53,6 @@ class TrackJob(Job):
             arm[props.WIND_FORCE] = wind.force_deg if wind is not None else 0.0
             for prop in (props.WIND_HEADING, props.WIND_FORCE):
                 arm.keyframe_insert(props.key_path(prop), frame=result.frame, group=KEY_GROUP)
-        self.frames_done.append(result.frame)
         t = result.timings
         print(f"drapecap: frame {result.frame}: IoU {', '.join(f'{v:.3f}' for v in result.iou)}; "
               f"{t.get('total', 0.0):.2f} s", flush=True)

@@ -1,4 +1,4 @@
-"""operators/scene_cameras.py: a real render agrees with core's projection (the half-pixel trap)."""
+"""adapters/scene_cameras.py: a real render agrees with core's projection (the half-pixel trap)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""operators/track.py with the cloth model: the skirt draped in the fit, written as a Mesh Cache, wind keyed."""
+"""adapters/skirt_cache.py through tracking with the cloth model: the skirt draped in the fit, written as a Mesh Cache, wind keyed."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""operators/overlay.py: overlays of the truth subject coincide with the truth masks (issue 6, must-show);
+"""operators/overlay.py and adapters/overlay.py: overlays of the truth subject coincide with the truth masks (issue 6, must-show);
 the render path's convention; files; cancel; bad input; the scene is left as it was."""
 
 from __future__ import annotations

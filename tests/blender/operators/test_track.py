@@ -1,4 +1,4 @@
-"""operators/track.py: tracking a generated take bakes keyframes; cancel, re-run and bad input."""
+"""operators/track.py and adapters/tracking.py: tracking a generated take bakes keyframes; cancel, re-run and bad input."""
 
 from __future__ import annotations
 
