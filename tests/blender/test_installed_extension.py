@@ -176,7 +176,7 @@ class TestLinuxZip:
             names = zf.namelist()
         tops = {n.split("/", 1)[0] for n in names}
         assert tops == {"__init__.py", "__main__.py", "README.md", "blender_manifest.toml",
-                        "addon", "cli", "core", "operators", "wheels"}
+                        "adapters", "addon", "cli", "core", "operators", "wheels"}
         assert not [n for n in names if "__pycache__" in n or n.endswith((".pyc", ".zip", ".blend1"))]
 
     def test_wheels_are_scipy_per_python_and_opencv_abi3_never_numpy(self, linux_zip):
