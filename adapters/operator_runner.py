@@ -3,11 +3,11 @@
 :class:`ReportingOperatorMixin`: ``execute`` calls ``run(context, report)``; a ``UserError`` is reported as an
 error and cancels (the function raised it before changing anything).
 
-:class:`GeneratorOperatorMixin`, for long jobs with a progress bar and ESC to cancel: an operator using :class:`GeneratorOperatorMixin` implements ``start`` (make the job with the operator's
-properties: a :class:`~.jobs.Job`, validated before anything changes; a ``UserError`` refuses) and may
-implement ``on_result`` (after each result is written, e.g. show its frame). In the UI it runs modally
-(timer, ``wm.progress_*``, ESC/right-click cancels); in background mode (``blender -b``, the bpy module) the
-same job runs to the end synchronously (:func:`.jobs.run_job`).
+:class:`JobOperatorMixin`, for long jobs with a progress bar and ESC to cancel: the operator implements
+``start`` (make the job from its properties: a :class:`~.jobs.Job`, validated before anything changes; a
+``UserError`` refuses) and may implement ``on_result`` (after each result is written, e.g. show its frame).
+In the UI it runs modally (timer, ``wm.progress_*``, ESC/right-click cancels); in background mode
+(``blender -b``, the bpy module) the same job runs to the end in ``execute`` (:meth:`.jobs.JobRunner.run`).
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ class ReportingOperatorMixin:
         return {"FINISHED"}
 
 
-class GeneratorOperatorMixin:
+class JobOperatorMixin:
     """Mixin for ``bpy.types.Operator`` subclasses that run a :class:`~.jobs.Job`."""
 
     timer_interval: float = 0.01

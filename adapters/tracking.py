@@ -9,6 +9,7 @@ cancel keeps every frame tracked.
 from __future__ import annotations
 
 import bpy
+import numpy as np
 
 from ..core.cloth import DrapeParams
 from ..core.rig.pose_bones import bone_locals
@@ -20,7 +21,7 @@ from . import custom_properties as props
 from .jobs import Job, UserError
 from .rig_data import read_chain_pose, read_rest_shape, write_pose_keyframes
 from .skirt_cache import SkirtCache, default_cache_path
-from .track_session import build_session
+from .track_session import TrackSession, build_session
 
 KEY_GROUP = "DrapeCap"  # the action group of the keyed custom properties
 
@@ -28,8 +29,8 @@ KEY_GROUP = "DrapeCap"  # the action group of the keyed custom properties
 class TrackJob(Job):
     """The tracking of one armature over a frame range (made by :func:`track_armature`)."""
 
-    def __init__(self, armature: bpy.types.Object, session, cache: SkirtCache | None, settings: TrackerSettings,
-                 start_pose) -> None:
+    def __init__(self, armature: bpy.types.Object, session: TrackSession, cache: SkirtCache | None,
+                 settings: TrackerSettings, start_pose: np.ndarray | None) -> None:
         self.armature, self.session, self.cache = armature, session, cache
         self.total = len(session.frames)
         self.warnings = []
@@ -58,6 +59,7 @@ class TrackJob(Job):
               f"{t.get('total', 0.0):.2f} s", flush=True)
 
     def close(self, cancelled: bool) -> None:
+        """Close the footage and the skirt's point cache (valid up to the last frame keyed)."""
         self.session.close()
         if self.cache is not None:
             self.cache.close()

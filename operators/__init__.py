@@ -1,1 +1,1 @@
-"""Blender operators: read bpy data into core types, call core, write back, report."""
+"""Blender operators: thin ``bpy.types.Operator`` classes, each wrapping a public function of adapters/ (their CLASSES tuples)."""

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import bpy
 
-from ..adapters.operator_runner import GeneratorOperatorMixin
+from ..adapters.operator_runner import JobOperatorMixin
 from ..adapters.overlay import render_overlays
 
 METHODS = (("FAST", "Fast (OpenCV)", "Project and fill the meshes with OpenCV (fast preview)"),
            ("RENDER", "Render (Workbench)", "Workbench render, distorted with the lens model and composited"))
 
 
-class DRAPECAP_OT_render_overlays(GeneratorOperatorMixin, bpy.types.Operator):
+class DRAPECAP_OT_render_overlays(JobOperatorMixin, bpy.types.Operator):
     """Draw the posed body and skirt over every camera's footage as PNG frames and a video per camera (ESC cancels; frames written stay)"""
 
     bl_idname = "drapecap.render_overlays"

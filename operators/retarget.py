@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import bpy
 
-from ..adapters.operator_runner import GeneratorOperatorMixin
+from ..adapters.operator_runner import JobOperatorMixin
 from ..adapters.retarget import retarget
 
 
-class DRAPECAP_OT_retarget(GeneratorOperatorMixin, bpy.types.Operator):
+class DRAPECAP_OT_retarget(JobOperatorMixin, bpy.types.Operator):
     """Bake the source armature's leg motion onto the target armature: same world directions of thighs, shins and feet whatever the rest poses and bone rolls (ESC cancels; baked frames stay)"""
 
     bl_idname = "drapecap.retarget"

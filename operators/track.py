@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import bpy
 
-from ..adapters.operator_runner import GeneratorOperatorMixin
+from ..adapters.operator_runner import JobOperatorMixin
 from ..adapters.tracking import track_armature
 
 
-class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
+class DRAPECAP_OT_track(JobOperatorMixin, bpy.types.Operator):
     """Track the armature through the cameras' footage and key its pose in every frame (ESC cancels; tracked frames stay keyed)"""
 
     bl_idname = "drapecap.track"
