@@ -1,4 +1,9 @@
-"""Extension preferences (keyed by ``__package__`` of the extension root)."""
+"""Extension preferences (keyed by ``__package__`` of the extension root).
+
+*Default Up Axis*: the up axis of Import Cameras when its own is left at Default (adapters/camera_import.py).
+*Footage Cache*: the decoded frames each camera's footage keeps while tracking and drawing overlays
+(adapters/scene_footage.py). Without the installed extension (the bpy module, tests) both are their defaults.
+"""
 
 from __future__ import annotations
 
