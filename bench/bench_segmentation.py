@@ -74,7 +74,7 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
 
     from drapecap.core.correspondence import mask_iou
-    from drapecap.core.tracker import views
+    from drapecap.core.segmentation import foreground_mask, segment_mask
     from drapecap.core.tracker.settings import TrackerSettings
 
     base = TrackerSettings()
@@ -83,11 +83,11 @@ def main(argv=None) -> int:
     for take in map(Path, a.takes):
         data = views_of(take.resolve(), a.frames)
         rows = [("model at truth (prior)", [mask_iou(pr, t) for _, _, pr, t in data], 0.0),
-                ("plate difference", [mask_iou(views.foreground_mask(im, pl), t) for im, pl, _, t in data], 0.0)]
+                ("plate difference", [mask_iou(foreground_mask(im, pl), t) for im, pl, _, t in data], 0.0)]
         for name, overrides in variants:
             st = replace(base, segmentation=replace(base.segmentation, **overrides))
             t0 = time.perf_counter()
-            ious = [mask_iou(views.segment_mask(im, pr, pl, st), t) for im, pl, pr, t in data]
+            ious = [mask_iou(segment_mask(im, pr, pl, st.segmentation), t) for im, pl, pr, t in data]
             rows.append((name, ious, 1000 * (time.perf_counter() - t0) / len(data)))
         for name, ious, ms in rows:
             print(f"{take.name:44s} {name:34s} {np.mean(ious):9.4f} {np.min(ious):8.4f} {ms:8.1f}", flush=True)

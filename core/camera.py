@@ -257,3 +257,15 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray = (0.0, 0.0, 1.0
     y = np.cross(z, x)
     R = np.stack([x, y, z])
     return R, -R @ eye
+
+
+def intersect_rays(origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """(3,) least-squares intersection of rays (K, 3) origins and (K, 3) unit directions (K >= 2)."""
+    origins = np.asarray(origins, float).reshape(-1, 3)
+    directions = np.asarray(directions, float).reshape(-1, 3)
+    if len(origins) < 2:
+        raise ValueError("intersect_rays: need at least two rays")
+    P = np.eye(3)[None] - directions[:, :, None] * directions[:, None, :]  # projectors orthogonal to rays
+    A = P.sum(axis=0)
+    b = np.einsum("kij,kj->i", P, origins)
+    return np.linalg.solve(A, b)

@@ -1,11 +1,11 @@
-"""Silhouette correspondences (paper §2.3–2.4) and silhouette error measures."""
+"""Silhouette correspondences (paper §2.3-2.4): segmented views prepared for matching, rim-to-contour matching
+with robust weights, and the silhouette error. The pose solver turns the matched pixels into Plücker lines
+(core.pose.LineCorrespondences.from_pixels)."""
 
-from .contour_points import level_set_contour, level_set_contour_normals, mask_contour
-from .rim_matching import Correspondences, MatchParams, match_rim_to_contour, nearest_on_contour
-from .robust_weights import huber_weights, robust_scale, robust_weights, tukey_weights
-from .silhouette_metrics import mask_iou, mean_contour_distance, silhouette_error
-from .target_lines import target_lines
+from .rim_matching import match_rim_to_contour
+from .robust_weights import huber_weights
+from .silhouette_metrics import mask_iou, silhouette_error
+from .view_target import ViewTarget, target_from_mask
 
-__all__ = ["Correspondences", "MatchParams", "huber_weights", "level_set_contour", "level_set_contour_normals", "mask_contour", "mask_iou",
-           "match_rim_to_contour", "mean_contour_distance", "nearest_on_contour", "robust_scale",
-           "robust_weights", "silhouette_error", "target_lines", "tukey_weights"]
+__all__ = ["ViewTarget", "huber_weights", "mask_iou", "match_rim_to_contour", "silhouette_error",
+           "target_from_mask"]

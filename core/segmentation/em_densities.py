@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .params import LevelSetParams
-from .region_density import (colour_bin_indices, histogram_density, plate_density, plate_difference,
+from .region_density import (colour_bin_indices, histogram_density, plate_density, plate_residual,
                              robust_plate_sigma, to_colour_space)
 
 _SIGMA_SUBSAMPLE = 4  # every 4th background pixel enters the plate-noise median
@@ -32,7 +32,7 @@ class RegionDensities:
         self.shape = rgb.shape[:2]
         self.idx = colour_bin_indices(to_colour_space(rgb, params.colour_space), params.bins).ravel()
         self.plate = plate
-        self._diff = plate_difference(rgb, plate) if plate is not None else None
+        self._diff = plate_residual(rgb, plate) if plate is not None else None
         self._d2 = np.einsum("hwc,hwc->hw", self._diff, self._diff).ravel() if plate is not None else None
         self.sigma: float | None = None
         self.share: float | None = params.plate_weight if plate is not None else None

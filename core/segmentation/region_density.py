@@ -66,7 +66,7 @@ def smooth_histogram(hist: np.ndarray, sigma_bins: float) -> np.ndarray:
     return a.reshape(b, b, b).transpose(0, 2, 1)
 
 
-def plate_difference(image: np.ndarray, plate: np.ndarray) -> np.ndarray:
+def plate_residual(image: np.ndarray, plate: np.ndarray) -> np.ndarray:
     """(H, W, 3) float32 image − plate of two (H, W, 3) uint8 RGB images (colour units)."""
     return image.astype(np.float32) - plate.astype(np.float32)
 

@@ -17,13 +17,12 @@ from typing import Sequence
 import numpy as np
 
 from ..camera import Camera
-from ..correspondence import mask_iou
+from ..correspondence import ViewTarget, mask_iou, match_rim_to_contour, silhouette_error, target_from_mask
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, TiltPrior, solve_pose
 from ..cloth import Wind
-from . import views
-from .consistent_masks import temporal_vote
+from ..segmentation import broken_view, segment_mask, temporal_vote
 from .model import BodyModel, PosedModel
 from .pelvis_tilt import ankle_dofs, hip_dofs, tilt_dofs, tilted
 from .skirt_model import ClothState
@@ -114,7 +113,7 @@ def _pull_to_rest(pose: np.ndarray, weights: np.ndarray, idx: list[int], neutral
     weights[idx] = total
 
 
-def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None],
+def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[ViewTarget | None],
                    x: np.ndarray, prior: TemporalPrior | None, settings: TrackerSettings,
                    timer: StageTimer, cloth: ClothState | None = None) -> tuple[PosedModel, int]:
     """ICP rounds against fixed segmentations; returns the fitted model and the solver iterations used.
@@ -136,7 +135,8 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
             if rim_idx.size == 0:
                 continue
             with timer("correspond"):
-                mi, uv, w = views.match(rim_idx, rim_uv, target, settings)
+                mi, uv, w = match_rim_to_contour(rim_idx, rim_uv, target, settings.max_points_per_view,
+                                                settings.symmetric)
                 if model.skirt is not None:  # the draped skirt is only an approximation of the cloth
                     w = w * skirt_row_weights(model, posed, mi, settings)
             cam_idx.append(np.full(mi.size, ci))
@@ -194,7 +194,7 @@ def pose_model(model: BodyModel, x: np.ndarray, cloth: ClothState | None, timer:
     return posed
 
 
-def silhouette_ious(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None],
+def silhouette_ious(model: BodyModel, cameras: Sequence[Camera], targets: Sequence[ViewTarget | None],
                     posed: PosedModel, timer: StageTimer) -> np.ndarray:
     """(C,) IoU of the projected model with each camera's segmentation (NaN where there is none)."""
     with timer("silhouette"):
@@ -205,15 +205,10 @@ def silhouette_ious(model: BodyModel, cameras: Sequence[Camera], targets: Sequen
     return out
 
 
-def silhouette_error(ious: np.ndarray) -> float:
-    """1 - mean IoU over the cameras that have a segmentation (1 when none has)."""
-    return float(1.0 - np.nanmean(ious)) if np.any(np.isfinite(ious)) else 1.0
-
-
 def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
                 plates: Sequence[np.ndarray | None] | None, posed: PosedModel, settings: TrackerSettings,
                 timer: StageTimer, previous: Sequence[np.ndarray | None] | None = None
-                ) -> list[views.ViewTarget | None]:
+                ) -> list[ViewTarget | None]:
     """Segment every camera's image with the posed model (legs and skirt) projected as the shape prior.
 
     ``previous``: the previous frame's plate differences (one per camera, or None): the segmentations are
@@ -225,18 +220,10 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     with timer("segment"):
         for ci, image in enumerate(images):
             plate = plates[ci] if plates is not None else None
-            masks.append(None if image is None else views.segment_mask(image, priors[ci], plate, settings))
+            masks.append(None if image is None else segment_mask(image, priors[ci], plate, settings.segmentation if settings.segment else None))
         if previous is not None and settings.transient_filter:
             masks = temporal_vote(masks, [previous], radius_fraction=settings.transient_radius)
-        return [None if m is None else views.target_from_mask(m) for m in masks]
-
-
-def plate_differences(images: Sequence[np.ndarray | None], plates: Sequence[np.ndarray | None] | None
-                      ) -> list[np.ndarray | None] | None:
-    """One plate difference (core.tracker.views.foreground_mask) per camera; None without plates."""
-    if plates is None:
-        return None
-    return [None if im is None or pl is None else views.foreground_mask(im, pl) for im, pl in zip(images, plates)]
+        return [None if m is None else target_from_mask(m) for m in masks]
 
 
 def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
@@ -249,7 +236,7 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     ``previous``: the previous frame's plate differences (see :func:`segment_all`)."""
     timer = timer or StageTimer()
     with timer("segment"):  # a broken view is as good as a missing one, for the whole frame
-        images = [None if im is None or views.broken_view(im, plates[ci] if plates is not None else None,
+        images = [None if im is None or broken_view(im, plates[ci] if plates is not None else None,
                                                           settings.broken_view_fraction) else im
                   for ci, im in enumerate(images)]
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
@@ -257,7 +244,7 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     prior = tracking_prior(model, settings, x_pred if prior_pose is None else prior_pose)
     posed = pose_model(model, x_pred, cloth, timer)
     iterations = 0
-    targets: list[views.ViewTarget | None] = []
+    targets: list[ViewTarget | None] = []
     ious = np.full(len(cameras), np.nan)
     outer = max(1, settings.outer_iterations)
     for k in range(outer):

@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..camera import Camera
+from ..camera import Camera, intersect_rays
 from ..kinematics.chain import KinematicChain
 from ..kinematics.twist import exp_so3, log_se3
 
@@ -23,18 +23,6 @@ def mask_centroid(mask: np.ndarray) -> np.ndarray | None:
     if u.size == 0:
         return None
     return np.array([u.mean(), v.mean()])
-
-
-def intersect_rays(origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
-    """(3,) least-squares intersection of rays (K, 3) origins and (K, 3) unit directions (K >= 2)."""
-    origins = np.asarray(origins, float).reshape(-1, 3)
-    directions = np.asarray(directions, float).reshape(-1, 3)
-    if len(origins) < 2:
-        raise ValueError("intersect_rays: need at least two rays")
-    P = np.eye(3)[None] - directions[:, :, None] * directions[:, None, :]  # projectors orthogonal to rays
-    A = P.sum(axis=0)
-    b = np.einsum("kij,kj->i", P, origins)
-    return np.linalg.solve(A, b)
 
 
 def silhouette_centre(cameras: Sequence[Camera], masks: Sequence[np.ndarray]) -> np.ndarray:

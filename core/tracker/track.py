@@ -16,16 +16,15 @@ import numpy as np
 
 from ..camera import Camera
 from ..jobs import CancelRequested, Pending
-from .frame import (StageTimer, fit_to_targets, neutral_prior, plate_differences, pose_model, silhouette_error,
-                    silhouette_ious, track_frame)
-from .consistent_masks import hull_masks, temporal_vote
+from ..correspondence import ViewTarget, silhouette_error, target_from_mask
+from ..segmentation import foreground_masks, hull_masks, segment_mask, temporal_vote
+from .frame import StageTimer, fit_to_targets, neutral_prior, pose_model, silhouette_ious, track_frame
 from .initialise import heading_candidates, silhouette_centre
 from .leg_mirror import leg_sides, mirrored_thigh, switched_sides
 from .model import BodyModel
 from .result import FrameResult
 from .settings import TrackerSettings
 from .skirt_model import ClothState
-from . import views
 
 
 class TrackingError(RuntimeError):
@@ -145,7 +144,7 @@ def consistent_first_masks(cameras: Sequence[Camera], images: Sequence[np.ndarra
                            ) -> list[np.ndarray | None]:
     """The first frame's plate differences, kept where the next frames and the other views confirm them."""
     def differences(imgs):
-        return plate_differences(imgs, plates) or [None] * len(imgs)
+        return foreground_masks(imgs, plates) or [None] * len(imgs)
 
     masks = differences(images)
     if not settings.consistent_first_masks:
@@ -170,8 +169,8 @@ def _placed_centre(model: BodyModel, cameras: Sequence[Camera], centre: np.ndarr
     return centre - (seen - centre)
 
 
-def _downscaled(cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | None], scale: float
-                ) -> tuple[list[Camera], list[views.ViewTarget | None]]:
+def _downscaled(cameras: Sequence[Camera], targets: Sequence[ViewTarget | None], scale: float
+                ) -> tuple[list[Camera], list[ViewTarget | None]]:
     """Cameras and segmentation targets at ``scale`` times the resolution (area-averaged masks)."""
     if scale >= 1.0:
         return list(cameras), list(targets)
@@ -179,7 +178,7 @@ def _downscaled(cameras: Sequence[Camera], targets: Sequence[views.ViewTarget | 
     for cam, t in zip(cameras, targets):
         size = (max(8, round(cam.size[0] * scale)), max(8, round(cam.size[1] * scale)))
         cams.append(cam.resized(size))
-        out.append(None if t is None else views.target_from_mask(
+        out.append(None if t is None else target_from_mask(
             cv2.resize(t.mask.astype(np.float32), size, interpolation=cv2.INTER_AREA) >= 0.5))
     return cams, out
 
@@ -206,15 +205,15 @@ def start_leg_configs(angle: float) -> list[dict[str, float]]:
 
 
 def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.ndarray | None,
-                   settings: TrackerSettings) -> views.ViewTarget | None:
+                   settings: TrackerSettings) -> ViewTarget | None:
     """First-frame target of one view: the plate difference refined by the level-set segmentation
     (started from the difference grown by a few pixels), which is cleaner in shadows."""
     if image is None or mask is None or not mask.any():
         return None
     if settings.segment:
         grown = cv2.dilate(mask.astype(np.uint8), np.ones((9, 9), np.uint8)).astype(bool)
-        return views.segment_view(image, grown, plate, settings)
-    return views.target_from_mask(mask)
+        return target_from_mask(segment_mask(image, grown, plate, settings.segmentation))
+    return target_from_mask(mask)
 
 
 def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray]:
@@ -311,7 +310,7 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                 hypotheses = [[r] for r in fitted]
             else:
                 with timer("segment"):
-                    previous = plate_differences(previous_images, plates) if settings.transient_filter else None
+                    previous = foreground_masks(previous_images, plates) if settings.transient_filter else None
                 for results in hypotheses:
                     history = [r.pose for r in results[-2:]]
                     results.append(track_frame(model, cameras, images, plates, frame,

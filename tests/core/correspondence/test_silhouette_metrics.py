@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from drapecap.core.correspondence.silhouette_metrics import mask_iou, mean_contour_distance, silhouette_error
+from drapecap.core.correspondence.silhouette_metrics import mask_iou, silhouette_error
 
 
 def box(x0, y0, x1, y1, shape=(50, 60)):
@@ -22,19 +22,6 @@ class TestMaskIou:
 
 
 class TestSilhouetteError:
-    def test_pooled_over_views(self):
-        a, b = box(0, 0, 10, 10), box(5, 0, 15, 10)
-        assert silhouette_error([a], [b]) == pytest.approx(1 - mask_iou(a, b))
-        assert silhouette_error([a, a], [b, a]) == pytest.approx(100 / 250)
-
-    def test_bad_counts(self):
-        with pytest.raises(ValueError, match="same non-zero number"):
-            silhouette_error([box(0, 0, 1, 1)], [])
-
-
-class TestMeanContourDistance:
-    def test_concentric_circles(self):
-        t = np.linspace(0, 2 * np.pi, 2000, endpoint=False)
-        c10 = 10 * np.stack([np.cos(t), np.sin(t)], 1)
-        assert mean_contour_distance(c10, 1.2 * c10) == pytest.approx(2.0, abs=1e-3)
-        assert mean_contour_distance(c10, np.zeros((0, 2))) == float("inf")
+    def test_one_minus_the_mean_iou_of_the_views_with_a_segmentation(self):
+        assert silhouette_error(np.array([0.5, np.nan, 0.7])) == pytest.approx(0.4)
+        assert silhouette_error(np.array([np.nan, np.nan])) == 1.0

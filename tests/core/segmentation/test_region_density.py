@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drapecap.core.segmentation.region_density import (colour_bin_indices, histogram_density, plate_density,
-                                                       plate_difference, robust_plate_sigma, smooth_histogram,
+                                                       plate_residual, robust_plate_sigma, smooth_histogram,
                                                        to_colour_space)
 
 
@@ -53,7 +53,7 @@ class TestRobustPlateSigma:
         plate = np.full((200, 200, 3), 100, np.uint8)
         img = np.clip(100 + rng.normal(0, 5, plate.shape), 0, 255).astype(np.uint8)
         img[:40] = 250                              # 20 % gross outliers
-        diff = plate_difference(img, plate)
+        diff = plate_residual(img, plate)
         s = robust_plate_sigma(diff, np.ones((200, 200), bool), 1.0)
         assert 4.5 < s < 7.0
         assert robust_plate_sigma(diff, np.zeros((200, 200), bool), 2.0) == 2.0
@@ -61,7 +61,7 @@ class TestRobustPlateSigma:
 
 class TestPlateDifference:
     def test_signed(self):
-        d = plate_difference(np.array([[[0, 10, 255]]], np.uint8), np.array([[[5, 5, 0]]], np.uint8))
+        d = plate_residual(np.array([[[0, 10, 255]]], np.uint8), np.array([[[5, 5, 0]]], np.uint8))
         np.testing.assert_array_equal(d[0, 0], [-5, 5, 255])
         assert d.dtype == np.float32
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from drapecap.core.kinematics.synthetic import lower_body
-from drapecap.core.tracker.frame import StageTimer, plate_differences, prior_weights, segment_all, tracking_prior
+from drapecap.core.segmentation import foreground_masks
+from drapecap.core.tracker.frame import StageTimer, prior_weights, segment_all, tracking_prior
 from drapecap.core.tracker.settings import TrackerSettings
 
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras
@@ -35,7 +36,7 @@ class TestSegmentAllTransientFilter:
         boxed = self.with_box(images)
         plain = segment_all(model, cams, boxed, plates, posed, settings, StageTimer())
         assert plain[0].mask[5:45, 5:45].all()  # the plate difference sees the box
-        previous = plate_differences(images, plates)
+        previous = foreground_masks(images, plates)
         cut = segment_all(model, cams, boxed, plates, posed, settings, StageTimer(), previous)
         assert not cut[0].mask[5:45, 5:45].any()
         for a, b in zip(plain[1:], cut[1:]):
@@ -47,12 +48,12 @@ class TestSegmentAllTransientFilter:
     def test_off_keeps_the_box(self):
         model, cams, plates, x, images = self.scene()
         settings = TrackerSettings(segment=False, transient_filter=False)
-        previous = plate_differences(images, plates)
+        previous = foreground_masks(images, plates)
         out = segment_all(model, cams, self.with_box(images), plates, model.pose(x), settings, StageTimer(), previous)
         assert out[0].mask[5:45, 5:45].all()
 
     def test_without_plates_there_is_nothing_to_compare(self):
-        assert plate_differences([np.zeros((4, 4, 3), np.uint8)], None) is None
+        assert foreground_masks([np.zeros((4, 4, 3), np.uint8)], None) is None
 
 
 class TestTrackingPrior:

@@ -197,7 +197,8 @@ class TestMirroredThighStarts:
 
 class TestEstimateWind:
     def test_force_stays_within_its_limit(self):
-        from drapecap.core.tracker import views
+        from drapecap.core.correspondence import target_from_mask
+        from drapecap.core.segmentation import foreground_mask
         from drapecap.core.tracker.frame import StageTimer, estimate_wind, silhouette_ious
 
         model = skirted(capsule_model())
@@ -205,7 +206,7 @@ class TestEstimateWind:
         plates = backgrounds(cams)
         x = walk_poses(model, 1)[0]
         images = render_skirted(model, cams, plates, x, wind_from(0.0, 40.0))  # a strong wind in the footage
-        targets = [views.target_from_mask(views.foreground_mask(im, pl)) for im, pl in zip(images, plates)]
+        targets = [target_from_mask(foreground_mask(im, pl)) for im, pl in zip(images, plates)]
         settings = TrackerSettings(segment=False, wind_max_force_deg=15.0, wind_search_rounds=4)
         timer = StageTimer()
         posed = model.pose(x)
@@ -270,8 +271,10 @@ class TestCovered:
 
 class TestSearchPelvisTilt:
     def test_a_wrong_tilt_is_turned_back(self):
-        from drapecap.core.tracker import views
-        from drapecap.core.tracker.frame import StageTimer, search_pelvis_tilt, silhouette_error, silhouette_ious
+        from drapecap.core.correspondence import target_from_mask
+        from drapecap.core.segmentation import foreground_mask
+        from drapecap.core.correspondence import silhouette_error
+        from drapecap.core.tracker.frame import StageTimer, search_pelvis_tilt, silhouette_ious
         from drapecap.core.tracker.pelvis_tilt import tilted
 
         model = skirted(capsule_model(), length=0.35)
@@ -279,7 +282,7 @@ class TestSearchPelvisTilt:
         plates = backgrounds(cams)
         truth = walk_poses(model, 1)[0]
         images = render_skirted(model, cams, plates, truth, None)
-        targets = [views.target_from_mask(views.foreground_mask(im, pl)) for im, pl in zip(images, plates)]
+        targets = [target_from_mask(foreground_mask(im, pl)) for im, pl in zip(images, plates)]
         timer = StageTimer()
         wrong = model.pose(model.chain.clamp(tilted(model.chain, truth, 12.0)))
         ious = silhouette_ious(model, cams, targets, wrong, timer)

@@ -1,12 +1,12 @@
-"""core/tracker/views.py: which views are too broken to use."""
+"""core/segmentation/broken_view.py: which views are too broken to use."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from drapecap.core.tracker.views import broken_view, structure_changed
+from drapecap.core.segmentation.broken_view import broken_view, structure_changed
 
-from .capsule_scene import backgrounds, ring_cameras
+from ..tracker.capsule_scene import backgrounds, ring_cameras
 
 
 class TestBrokenView:
@@ -75,12 +75,3 @@ class TestPlateStatisticsCache:
         assert structure_changed(img, p) < 0.05
         other = np.ascontiguousarray(p[:, ::-1])  # a different scene of the same size
         assert structure_changed(img, other) > 0.5
-
-
-class TestPlateDifference:
-    def test_largest_absolute_channel_difference(self):
-        from drapecap.core.tracker.views import plate_difference
-        img = np.array([[[0, 10, 255], [7, 7, 7]]], np.uint8)
-        plate = np.array([[[5, 5, 0], [7, 9, 7]]], np.uint8)
-        d = plate_difference(img, plate)
-        assert d.dtype == np.uint8 and d.tolist() == [[255, 2]]

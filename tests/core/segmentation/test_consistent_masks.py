@@ -1,4 +1,4 @@
-"""core/tracker/consistent_masks.py: first-frame masks confirmed in time and across views."""
+"""core/segmentation/consistent_masks.py: first-frame masks confirmed in time and across views."""
 
 from __future__ import annotations
 
@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from drapecap.core.correspondence import mask_iou
-from drapecap.core.tracker.consistent_masks import capture_volume, carve, hull_masks, temporal_vote
+from drapecap.core.segmentation.consistent_masks import capture_volume, carve, hull_masks, temporal_vote
 
-from .capsule_scene import capsule_model, ring_cameras
+from ..tracker.capsule_scene import capsule_model, ring_cameras
 
 
 @pytest.fixture(scope="module")

@@ -17,8 +17,7 @@ from typing import Sequence
 import cv2
 import numpy as np
 
-from ..camera import Camera
-from .initialise import intersect_rays
+from ..camera import Camera, intersect_rays
 
 
 def temporal_vote(masks: Sequence[np.ndarray | None], later: Sequence[Sequence[np.ndarray | None]],
