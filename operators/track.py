@@ -9,7 +9,7 @@ from ..core.rig.pose_bones import bone_locals
 from ..core.tracker.settings import TrackerSettings
 from ..core.tracker.track import TrackingError, track
 from .generator_runner import GeneratorOperatorMixin, UserError
-from ..core.tracker.frame import wind_heading
+from ..core.tracker.wind_search import wind_heading
 from .rig_data import read_chain_pose, read_rest_shape, write_pose_keyframes
 from .skirt_cache import SkirtCache, default_cache_path
 from .track_session import build_session

@@ -10,8 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..correspondence import silhouette_error
 from ..kinematics.chain import KinematicChain
 from ..kinematics.twist import exp_so3
+from .fit import fit_to_targets, pose_model, silhouette_ious
+from .model import BodyModel, PosedModel
+from .settings import TrackerSettings
+from .timing import StageTimer
 
 
 def hip_dofs(chain: KinematicChain, slot: int) -> list[int]:
@@ -68,3 +73,39 @@ def tilted(chain: KinematicChain, x: np.ndarray, degrees: float) -> np.ndarray |
     for i, s in zip(idx, signs):
         out[i] -= s * a
     return out
+
+
+def search_pelvis_tilt(model: BodyModel, cameras, targets, posed: PosedModel, ious: np.ndarray, prior,
+                       settings: TrackerSettings, timer: StageTimer) -> tuple[PosedModel, np.ndarray, int]:
+    """Pelvis tilt with both hips compensating (core.tracker.pelvis_tilt), searched with the silhouette error.
+
+    Each round tries the tilt by +-``tilt_search_deg`` (halving when neither is better); a better one is
+    refitted from and kept when the fit's error is lower still. Returns (model, ious, solver iterations).
+    """
+    best, best_ious = posed, ious
+    best_err = silhouette_error(ious)
+    step, iterations = settings.tilt_search_deg, 0
+    for _ in range(settings.tilt_search_rounds):
+        improved = False
+        for sign in (1.0, -1.0):
+            x = tilted(model.chain, best.x, sign * step)
+            if x is None:
+                return best, best_ious, iterations
+            x = model.chain.clamp(x)
+            trial = pose_model(model, x, best.cloth, timer)
+            trial_ious = silhouette_ious(model, cameras, targets, trial, timer)
+            trial_err = silhouette_error(trial_ious)
+            if trial_err >= best_err - settings.wind_min_gain:
+                continue
+            best, best_ious, best_err, improved = trial, trial_ious, trial_err, True
+            if settings.tilt_refit:
+                fitted, it = fit_to_targets(model, cameras, targets, x, prior, settings, timer, best.cloth)
+                iterations += it
+                fitted_ious = silhouette_ious(model, cameras, targets, fitted, timer)
+                fitted_err = silhouette_error(fitted_ious)
+                if fitted_err < best_err:
+                    best, best_ious, best_err = fitted, fitted_ious, fitted_err
+            break
+        if not improved:
+            step /= 2
+    return best, best_ious, iterations

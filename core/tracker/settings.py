@@ -29,7 +29,7 @@ class TrackerSettings:
         neutral_weight: on the first frame (no history) a pull of the joint angles towards the rest pose,
             px^2 per rad^2, so that what the silhouettes cannot show stays anatomically neutral.
         hip_rotation_neutral_weight: on every frame a pull of the hips' rotations about the thighs' long axes
-            towards the rest pose, px^2 per rad^2 (core.tracker.frame.tracking_prior), with a skirt or with
+            towards the rest pose, px^2 per rad^2 (core.tracker.priors.tracking_prior), with a skirt or with
             ankles that have an adduction DoF: a skirt hides the thighs, and a spurious knee bend let the
             standing leg's rotation run to its limit (dance 240 frames: 18 lost frames without, none with
             1000; 300: one); without a skirt, the straight leg's rotation and the foot's adduction traded
@@ -79,7 +79,7 @@ class TrackerSettings:
             6th came first (0.105; knee 1.45, hip 1.19, none lost), the other first frames as with 3, +23 % time.
         consistent_first_masks: the first frame's plate differences are kept only where the next
             ``first_vote_frames`` frames and the other views' visual hull (voxels of ``hull_voxel_m``) confirm
-            them (removes transient occluders and clutter; core.tracker.consistent_masks).
+            them (removes transient occluders and clutter; core.segmentation.consistent_masks).
         initial_hip_grid_deg, initial_knee_grid_deg: hip / knee flexions combined on both legs as first-frame
             start poses at the two best headings.
         initial_raised_legs_deg: (hip, knee) flexions of one leg raised, tried on either side (and with either sign
@@ -158,7 +158,7 @@ class TrackerSettings:
             boxes) is cut (with background plates); ``transient_radius``: how far the subject may move between
             frames, as a share of the image height. Off by default until measured on the degraded takes.
         broken_view_fraction: a view whose image no longer shows its clean plate's scene over more than this
-            share (core.tracker.views.broken_view) is not used on that frame (a broken grab, a flash); a frame
+            share (core.segmentation.broken_view) is not used on that frame (a broken grab, a flash); a frame
             without any usable view keeps its predicted pose with silhouette error 1.
         tilt_prior_weight: with a skirt, weight (px^2 per rad^2) of a pull of the pelvis tilt towards the
             rig's rest pose (upright; core.pose.solver.TiltPrior); 0 = none.

@@ -11,24 +11,19 @@ import functools
 from dataclasses import replace
 from typing import Callable, Generator, Iterator, Sequence
 
-import cv2
 import numpy as np
 
 from ..camera import Camera
 from ..jobs import CancelRequested, Pending
-from ..correspondence import ViewTarget, silhouette_error, target_from_mask
-from ..segmentation import foreground_masks, hull_masks, segment_mask, temporal_vote
-from .frame import StageTimer, fit_to_targets, neutral_prior, pose_model, silhouette_ious, track_frame
-from .initialise import heading_candidates, silhouette_centre
+from ..segmentation import foreground_masks
+from .frame import track_frame
+from .initialise import TrackingError, search_candidates
 from .leg_mirror import leg_sides, mirrored_thigh, switched_sides
 from .model import BodyModel
 from .result import FrameResult
 from .settings import TrackerSettings
 from .skirt_model import ClothState
-
-
-class TrackingError(RuntimeError):
-    """The tracker cannot start (e.g. the subject is not visible in enough cameras)."""
+from .timing import StageTimer
 
 
 def predict(model: BodyModel, history: Sequence[np.ndarray], settings: TrackerSettings) -> np.ndarray:
@@ -38,209 +33,6 @@ def predict(model: BodyModel, history: Sequence[np.ndarray], settings: TrackerSe
         delta = chain.local(history[-2], history[-1])
         return chain.clamp(chain.retract(history[-1], delta))
     return history[-1].copy()
-
-
-def initial_pose(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
-                 plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
-                 timer: StageTimer) -> np.ndarray:
-    """First-frame pose guess: the better of :func:`initial_candidates` by silhouette error."""
-    return initial_candidates(model, cameras, images, plates, settings, timer)[0]
-
-
-def initial_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
-                       plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
-                       timer: StageTimer) -> list[np.ndarray]:
-    """:func:`search_candidates` run to the end: the first frame's pose guesses."""
-    search = search_candidates(model, cameras, images, plates, settings, timer)
-    while True:
-        try:
-            next(search)
-        except StopIteration as done:
-            return done.value
-
-
-def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
-                      plates: Sequence[np.ndarray | None] | None, settings: TrackerSettings,
-                      timer: StageTimer, later_images: Sequence[Sequence[np.ndarray | None]] = ()
-                      ) -> Generator[None, None, list[np.ndarray]]:
-    """First-frame pose guesses, yielding None after every fit (so a caller can show progress or stop)
-    and returning the list; returns the best fit and the best fit turned by 180 deg about the vertical,
-    the better one first. A subject standing straight looks much the same from behind (only the feet and
-    the knees' bending direction tell), so the tracker keeps both until the first frame is fitted.
-
-    The search runs on images downscaled to about ``settings.search_height_px`` rows: the rest pose placed at the
-    silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
-    the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
-    flexions and one leg raised (:func:`leg_grid`); the best ``settings.search_refined`` are refined at full
-    resolution with the first frame's ICP budget and the best of those is kept.
-
-    The plate differences are first made consistent (core.tracker.consistent_masks): confirmed by the next
-    frames' (``later_images``, one image list per frame) and by the other views' visual hull. Every fit of the
-    search weights the pelvis' rim by ``settings.search_pelvis_rim_weight`` (when set) instead of
-    ``settings.pelvis_rim_weight``.
-    """
-    if settings.search_pelvis_rim_weight is not None:
-        settings = replace(settings, pelvis_rim_weight=settings.search_pelvis_rim_weight)
-    masks = consistent_first_masks(cameras, images, plates, later_images, settings)
-    usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
-    if len(usable) < 2:
-        raise TrackingError(f"the subject is visible in {len(usable)} camera(s) on the first frame; "
-                            "at least two (with background plates, or a start pose) are needed")
-    centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
-    targets = [initial_target(img, m, plates[i] if plates is not None else None, settings)
-               for i, (img, m) in enumerate(zip(images, masks))]
-    scale = min(1.0, settings.search_height_px / max(c.size[1] for c in cameras))
-    small_cams, small_targets = _downscaled(cameras, targets, scale)
-    coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
-
-    def solve(x, s=settings, cams=cameras, tg=targets):
-        return fit_to_targets(model, cams, tg, x, neutral_prior(model, x, settings.neutral_weight), s, timer)[0].x
-
-    def error(x, cams=cameras, tg=targets):
-        return silhouette_error(silhouette_ious(model, cams, tg, pose_model(model, x, None, timer), timer))
-
-    def search(x):
-        return solve(x, coarse, small_cams, small_targets)
-
-    def search_error(x):
-        return error(x, small_cams, small_targets)
-
-    stride = np.deg2rad(settings.initial_stride_deg)
-    centre = _placed_centre(model, small_cams, centre, timer)
-    at_headings = [leg for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)
-                   for leg in _with_legs(model.chain, x, start_leg_configs(stride))]
-    fits = []
-    for x in at_headings:
-        fits.append(search(x))
-        yield
-    errs = np.array([search_error(x) for x in fits]).reshape(len(settings.headings), -1).min(axis=1)
-    best_headings = np.argsort(errs)[:2]
-    # at the two best headings: a grid of hip and knee flexions, started from each heading's best fit
-    k = len(fits) // len(settings.headings)
-    per_heading = [fits[i * k:(i + 1) * k] for i in range(len(settings.headings))]
-    starts = [leg for h in best_headings for leg in leg_grid(model.chain, per_heading[h][0], settings)]
-    coarse_fits = []
-    for x in starts:
-        coarse_fits.append(search(x))
-        yield
-    coarse_fits += [f for h in best_headings for f in per_heading[h]]
-    best_few = np.argsort([search_error(x) for x in coarse_fits])[:settings.search_refined]
-    # refined with the first frame's own ICP budget: a fit stopped early ranks by how far it got, not by its basin
-    refine = replace(settings, icp_iterations=settings.first_icp_iterations)
-    refined = []
-    for i in best_few:
-        refined.append(solve(coarse_fits[i], refine))
-        yield
-    best = min(refined, key=error)
-    turn = np.zeros(model.chain.layout.size)
-    turn[2] = np.pi
-    turned = solve(model.chain.retract(best, turn))
-    return sorted([best, turned], key=error)
-
-
-def consistent_first_masks(cameras: Sequence[Camera], images: Sequence[np.ndarray | None],
-                           plates: Sequence[np.ndarray | None] | None,
-                           later_images: Sequence[Sequence[np.ndarray | None]], settings: TrackerSettings
-                           ) -> list[np.ndarray | None]:
-    """The first frame's plate differences, kept where the next frames and the other views confirm them."""
-    def differences(imgs):
-        return foreground_masks(imgs, plates) or [None] * len(imgs)
-
-    masks = differences(images)
-    if not settings.consistent_first_masks:
-        return masks
-    masks = temporal_vote(masks, [differences(imgs) for imgs in later_images])
-    return hull_masks(cameras, masks, voxel=settings.hull_voxel_m)
-
-
-def _placed_centre(model: BodyModel, cameras: Sequence[Camera], centre: np.ndarray, timer: StageTimer) -> np.ndarray:
-    """Where to put the rest model's vertex centroid so that its *silhouettes'* centre lands on ``centre``
-    ((3,) m, from the footage's masks). The two differ by metres' fractions for a body whose area is not
-    spread like its vertices (a skirt adds outline around the hips): one correction step, measured on the
-    rest model placed at ``centre`` with its masks' rays intersected like the footage's."""
-    x = heading_candidates(model.chain, model.rest_centroid(), centre, [0.0])[0]
-    posed = pose_model(model, x, None, timer)
-    with timer("silhouette"):
-        masks = [model.mask(posed, c) for c in cameras]
-    try:
-        seen = silhouette_centre(cameras, masks)
-    except ValueError:
-        return centre
-    return centre - (seen - centre)
-
-
-def _downscaled(cameras: Sequence[Camera], targets: Sequence[ViewTarget | None], scale: float
-                ) -> tuple[list[Camera], list[ViewTarget | None]]:
-    """Cameras and segmentation targets at ``scale`` times the resolution (area-averaged masks)."""
-    if scale >= 1.0:
-        return list(cameras), list(targets)
-    cams, out = [], []
-    for cam, t in zip(cameras, targets):
-        size = (max(8, round(cam.size[0] * scale)), max(8, round(cam.size[1] * scale)))
-        cams.append(cam.resized(size))
-        out.append(None if t is None else target_from_mask(
-            cv2.resize(t.mask.astype(np.float32), size, interpolation=cv2.INTER_AREA) >= 0.5))
-    return cams, out
-
-
-def _with_legs(chain, x: np.ndarray, configs: Sequence[dict[str, float]]) -> list[np.ndarray]:
-    """``x`` with each config's DoFs set ({"thigh.L:0": rad, ...}); DoFs the chain lacks are ignored."""
-    names = set(chain.layout.names)
-    out = []
-    for config in configs:
-        y = x.copy()
-        for name, value in config.items():
-            if name in names:
-                y[chain.layout.index(name)] = value
-        out.append(chain.clamp(y))
-    return out
-
-
-def start_leg_configs(angle: float) -> list[dict[str, float]]:
-    """Leg configurations tried at every heading: straight, a stride either way (hip flexion +-angle) and
-    the legs spread sideways (abduction ``angle``). A skirt hides the thighs, so a sideways spread looks
-    like a stride seen from 90 degrees off: both must be tried for the heading to be told."""
-    return [{}, {"thigh.L:0": angle, "thigh.R:0": -angle}, {"thigh.L:0": -angle, "thigh.R:0": angle},
-            {"thigh.L:1": angle, "thigh.R:1": angle}]
-
-
-def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.ndarray | None,
-                   settings: TrackerSettings) -> ViewTarget | None:
-    """First-frame target of one view: the plate difference refined by the level-set segmentation
-    (started from the difference grown by a few pixels), which is cleaner in shadows."""
-    if image is None or mask is None or not mask.any():
-        return None
-    if settings.segment:
-        grown = cv2.dilate(mask.astype(np.uint8), np.ones((9, 9), np.uint8)).astype(bool)
-        return target_from_mask(segment_mask(image, grown, plate, settings.segmentation))
-    return target_from_mask(mask)
-
-
-def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray]:
-    """Start poses with every combination of the grid's hip flexions and knee flexions on both legs, and each
-    of ``settings.initial_raised_legs_deg`` on either leg with either sign of the hip DoF (the other leg straight).
-
-    Uses the DoF names ``thigh.<side>:0`` (hip flexion) and ``shin.<side>:0`` (knee flexion) of the
-    subject chain; chains without them get ``x`` alone.
-    """
-    lay = chain.layout
-    names = [f"{j}.{s}:0" for s in ("L", "R") for j in ("thigh", "shin")]
-    try:
-        idx = [lay.index(n) for n in names]
-    except Exception:
-        return [x]
-    hips = np.deg2rad(settings.initial_hip_grid_deg)
-    knees = np.deg2rad(settings.initial_knee_grid_deg)
-    legs = [[hl, kl, hr, kr] for hl in hips for kl in knees for hr in hips for kr in knees]
-    for hip, knee in np.deg2rad(np.reshape(settings.initial_raised_legs_deg, (-1, 2))):
-        for h in (hip, -hip):  # which sign of the DoF lifts the thigh forward depends on the rig
-            legs += [[h, knee, 0.0, knees[0]], [0.0, knees[0], h, knee]]
-    out = []
-    for values in legs:
-        y = x.copy()
-        y[idx] = values
-        out.append(chain.clamp(y))
-    return out
 
 
 def first_frame(model: BodyModel, cameras, images, plates, frame: int, x: np.ndarray, settings: TrackerSettings,

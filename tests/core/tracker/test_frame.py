@@ -7,7 +7,9 @@ import pytest
 
 from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.segmentation import foreground_masks
-from drapecap.core.tracker.frame import StageTimer, prior_weights, segment_all, tracking_prior
+from drapecap.core.tracker.frame import segment_all
+from drapecap.core.tracker.priors import prior_weights, tracking_prior
+from drapecap.core.tracker.timing import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
 
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras

@@ -7,7 +7,8 @@ from dataclasses import replace
 import numpy as np
 
 from drapecap.core.cloth import Wind, skirt_from_measures
-from drapecap.core.tracker.frame import skirt_row_weights, wind_from, wind_heading
+from drapecap.core.tracker.fit import skirt_row_weights
+from drapecap.core.tracker.wind_search import wind_from, wind_heading
 from drapecap.core.tracker.model import BodyModel
 from drapecap.core.tracker.settings import TrackerSettings
 from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_rest_frame
@@ -199,7 +200,9 @@ class TestEstimateWind:
     def test_force_stays_within_its_limit(self):
         from drapecap.core.correspondence import target_from_mask
         from drapecap.core.segmentation import foreground_mask
-        from drapecap.core.tracker.frame import StageTimer, estimate_wind, silhouette_ious
+        from drapecap.core.tracker.fit import silhouette_ious
+        from drapecap.core.tracker.timing import StageTimer
+        from drapecap.core.tracker.wind_search import estimate_wind
 
         model = skirted(capsule_model())
         cams = ring_cameras()
@@ -274,8 +277,9 @@ class TestSearchPelvisTilt:
         from drapecap.core.correspondence import target_from_mask
         from drapecap.core.segmentation import foreground_mask
         from drapecap.core.correspondence import silhouette_error
-        from drapecap.core.tracker.frame import StageTimer, search_pelvis_tilt, silhouette_ious
-        from drapecap.core.tracker.pelvis_tilt import tilted
+        from drapecap.core.tracker.fit import silhouette_ious
+        from drapecap.core.tracker.pelvis_tilt import search_pelvis_tilt, tilted
+        from drapecap.core.tracker.timing import StageTimer
 
         model = skirted(capsule_model(), length=0.35)
         cams = ring_cameras()

@@ -7,10 +7,10 @@ from dataclasses import replace
 import numpy as np
 
 from drapecap.core.kinematics.twist import log_so3
-from drapecap.core.tracker.frame import StageTimer
+from drapecap.core.tracker.timing import StageTimer
 from drapecap.core.tracker.settings import TrackerSettings
-from drapecap.core.tracker.track import (initial_candidates, initial_pose, leg_grid, search_candidates,
-                                         start_leg_configs, track)
+from drapecap.core.tracker.initialise import leg_grid, search_candidates, start_leg_configs
+from drapecap.core.tracker.track import track
 
 from .capsule_scene import backgrounds, capsule_model, high_fisheye_cameras, render, ring_cameras, walk_poses
 
@@ -146,11 +146,21 @@ def posed_scene(dofs: dict[str, float]):
     return model, cams, plates, x, render(model, cams, plates, x)
 
 
+def first_guesses(model, cams, images, plates, settings):
+    """The first frame's search run to its end: its pose guesses, the better first."""
+    search = search_candidates(model, cams, images, plates, settings, StageTimer())
+    while True:
+        try:
+            next(search)
+        except StopIteration as done:
+            return done.value
+
+
 class TestInitialPose:
     def test_standing_subject_found_without_a_start_pose(self):
         # standing, knees slightly bent
         model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
-        guess = initial_pose(model, cams, images, plates, TrackerSettings(segment=False), StageTimer())
+        guess = first_guesses(model, cams, images, plates, TrackerSettings(segment=False))[0]
         guess_err = np.rad2deg(np.linalg.norm(model.chain.local(x, guess)[:3]))
         print("initial guess: root rotation error", guess_err)
         # the first frame of a track without a start pose refines that guess
@@ -197,24 +207,23 @@ class TestInitialPose:
     def test_search_fits_at_its_own_pelvis_weight(self, monkeypatch):
         # the first frame's search weights the pelvis' rim by ``search_pelvis_rim_weight`` (None: by
         # ``pelvis_rim_weight``, as the fits after it do)
-        import drapecap.core.tracker.track as track_module
+        import drapecap.core.tracker.initialise as initialise_module
 
         model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
         seen = []
-        fit = track_module.fit_to_targets
+        fit = initialise_module.fit_to_targets
 
         def recording_fit(model, cameras, targets, x, prior, settings, timer):
             seen.append(settings.pelvis_rim_weight)
             return fit(model, cameras, targets, x, prior, settings, timer)
 
-        monkeypatch.setattr(track_module, "fit_to_targets", recording_fit)
+        monkeypatch.setattr(initialise_module, "fit_to_targets", recording_fit)
         base = TrackerSettings(segment=False, headings=(0.0,), initial_hip_grid_deg=(0.0,),
                                initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=(), search_refined=1,
                                pelvis_rim_weight=6.0)
         for search_weight, expected in ((2.5, 2.5), (None, 6.0)):
             seen.clear()
-            initial_candidates(model, cams, images, plates, replace(base, search_pelvis_rim_weight=search_weight),
-                               StageTimer())
+            first_guesses(model, cams, images, plates, replace(base, search_pelvis_rim_weight=search_weight))
             assert seen and set(seen) == {expected}
 
 
