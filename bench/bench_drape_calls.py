@@ -49,11 +49,11 @@ def record(take: Path, window: tuple[int, int], out: Path, frames: str = "") -> 
             current["frame"] = frame_list[i + 1] if i + 1 < len(frame_list) else None
             yield result
 
-    def drape_recording(self, fk, body_vertices, wind=None, start=None):
-        draped = drape(self, fk, body_vertices, wind, start)
+    def drape_recording(self, fk, body_vertices, params, wind=None, start=None):
+        draped = drape(self, fk, body_vertices, params, wind, start)
         f = current["frame"]
         if f is not None and window[0] <= f <= window[1]:
-            kept.update(grid=self.grid, sampler=self.sampler, params=self.params)
+            kept.update(grid=self.grid, sampler=self.sampler, params=params)
             calls.append({"frame": f, "pelvis": self.pelvis_world(fk), "vertices": np.array(body_vertices),
                           "wind": None if wind is None else (np.array(wind.direction), float(wind.force_deg)),
                           "start": None if start is None else np.array(start),

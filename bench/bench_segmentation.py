@@ -85,9 +85,9 @@ def main(argv=None) -> int:
         rows = [("model at truth (prior)", [mask_iou(pr, t) for _, _, pr, t in data], 0.0),
                 ("plate difference", [mask_iou(foreground_mask(im, pl), t) for im, pl, _, t in data], 0.0)]
         for name, overrides in variants:
-            st = replace(base, segmentation=replace(base.segmentation, **overrides))
+            level_set = replace(base.segmentation.level_set, **overrides)
             t0 = time.perf_counter()
-            ious = [mask_iou(segment_mask(im, pr, pl, st.segmentation), t) for im, pl, pr, t in data]
+            ious = [mask_iou(segment_mask(im, pr, pl, level_set), t) for im, pl, pr, t in data]
             rows.append((name, ious, 1000 * (time.perf_counter() - t0) / len(data)))
         for name, ious, ms in rows:
             print(f"{take.name:44s} {name:34s} {np.mean(ious):9.4f} {np.min(ious):8.4f} {ms:8.1f}", flush=True)

@@ -49,30 +49,30 @@ def cached_take(path: Path, settings) -> Path:
 
 
 def bench_take(take: Path, frames: str, segmentation: bool, cloth: bool = True, keep_angles: bool = False,
-               overrides: dict | None = None, poses_dir: Path | None = None, drape_params=None) -> dict:
+               overrides: dict | None = None, poses_dir: Path | None = None) -> dict:
     """Track one take with the core tracker (stage timings kept) and score it against its truth.
 
     With ``keep_angles`` the row also holds "angles": the tracked clinical angles, name -> (F,) degrees.
-    ``overrides``: TrackerSettings fields; ``poses_dir``: the tracked (F, P) poses and their frames are written
-    there as ``<take>_<cloth|nocloth>.npz``; ``drape_params``: the skirt's DrapeParams (None: the defaults).
+    ``overrides``: TrackerSettings fields by dotted name ({"tilt.search_deg": 8.0, "cloth.ring_coupling_every": 5});
+    ``poses_dir``: the tracked (F, P) poses and their frames are written there as ``<take>_<cloth|nocloth>.npz``.
     """
     import bpy
 
     from drapecap.cli.evaluate import STAGES, evaluate_poses
     from drapecap.cli.track import prepare_scene, resolve_inputs
-    from drapecap.core.tracker.settings import TrackerSettings
     from drapecap.core.tracker.track import track
     from drapecap.operators.track_session import build_session
 
     spec = resolve_inputs(argparse.Namespace(take=str(take)))
     a, b = prepare_scene(spec, frames)
     session = build_session(bpy.context.scene, spec["armature"], spec["body"], a, b,
-                            skirt_name=spec.get("skirt", "") if cloth else "", drape_params=drape_params)
+                            skirt_name=spec.get("skirt", "") if cloth else "")
     skirt_truth = _skirt_truth(take, spec, session) if session.model.skirt is not None else None
     results = []
     t0 = time.perf_counter()
     for r in track(session.model, session.cameras, session.read_images, session.frames,
-                   TrackerSettings(segment=segmentation, **(overrides or {})), plates=session.plates):
+                   tracker_settings({"segmentation.enabled": segmentation, **(overrides or {})}),
+                   plates=session.plates):
         results.append(r)
         print(f"  {take.name} frame {r.frame}: IoU {np.nanmean(r.iou):.3f}, {r.timings.get('total', 0):.2f} s",
               flush=True)
@@ -158,21 +158,46 @@ def skirt_errors(results, coords, frames, vertices, tris) -> dict:
 
 
 def parse_setting(text: str, defaults=None) -> tuple[str, object]:
-    """"name=value" -> (name, value) for a field of the ``defaults`` dataclass (TrackerSettings() when None):
-    a number cast to the field's type, a boolean, or None."""
+    """"name=value" -> (name, value) for a field of the ``defaults`` dataclass (TrackerSettings() when None), by
+    dotted name for nested settings ("tilt.search_deg=8"): a number cast to the field's type, a boolean, or None."""
     if defaults is None:
         from drapecap.core.tracker.settings import TrackerSettings
 
         defaults = TrackerSettings()
     name, _, value = text.partition("=")
     name = name.strip()
-    if not hasattr(defaults, name):
-        raise SystemExit(f"{text}: {type(defaults).__name__} has no field {name!r}")
+    default = defaults
+    for part in name.split("."):
+        if not hasattr(default, part):
+            raise SystemExit(f"{text}: {type(default).__name__} has no field {part!r}")
+        default = getattr(default, part)
     if value == "None":
         return name, None
-    default = getattr(defaults, name)
     kind = float if default is None or isinstance(default, float) else type(default)
     return name, (value.lower() in ("1", "true", "yes") if kind is bool else kind(float(value)))
+
+
+def with_overrides(settings, overrides: dict):
+    """The dataclass ``settings`` with fields replaced by dotted name ({"tilt.search_deg": 8.0}), nested ones too."""
+    from dataclasses import replace
+
+    top: dict = {}
+    nested: dict[str, dict] = {}
+    for name, value in overrides.items():
+        head, _, rest = name.partition(".")
+        if rest:
+            nested.setdefault(head, {})[rest] = value
+        else:
+            top[head] = value
+    top.update({head: with_overrides(getattr(settings, head), sub) for head, sub in nested.items()})
+    return replace(settings, **top)
+
+
+def tracker_settings(overrides: dict):
+    """TrackerSettings() with ``overrides`` by dotted name."""
+    from drapecap.core.tracker.settings import TrackerSettings
+
+    return with_overrides(TrackerSettings(), overrides)
 
 
 def main(argv=None) -> int:
@@ -190,15 +215,11 @@ def main(argv=None) -> int:
                    help="track skirt takes with the cloth model, without it, or both (the ablation)")
     p.add_argument("--cache", default=str(Path.home() / ".cache" / "drapecap-bench"))
     p.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
-                   help="tracker settings to override (numbers or None), e.g. skirt_weight=0.5")
-    p.add_argument("--drape", nargs="*", default=[], metavar="NAME=VALUE",
-                   help="draping parameters (core.cloth.DrapeParams) to override, e.g. ring_coupling_every=5")
+                   help="tracker settings to override by dotted name (numbers or None), e.g. skirt.weight=0.5, "
+                        "tilt.search_deg=8, cloth.ring_coupling_every=5 (core.tracker.settings.TrackerSettings)")
     p.add_argument("--poses", default="", help="folder to write the tracked poses to (one .npz per take)")
     args = p.parse_args(argv)
     overrides = dict(parse_setting(kv) for kv in args.set)
-    from drapecap.core.cloth import DrapeParams
-
-    drape_params = DrapeParams(**dict(parse_setting(kv, DrapeParams()) for kv in args.drape)) if args.drape else None
     size = tuple(int(v) for v in args.size.split("x"))
     takes = [Path(t) for t in args.takes]
     if args.generate:
@@ -211,7 +232,7 @@ def main(argv=None) -> int:
         for cloth in ((True, False) if args.cloth == "both" else (args.cloth == "on",)):
             name = take.name + ("" if args.cloth != "both" else ("_cloth" if cloth else "_nocloth"))
             rows[name] = bench_take(take, args.track, not args.no_segmentation, cloth, overrides=overrides,
-                                    poses_dir=Path(args.poses) if args.poses else None, drape_params=drape_params)
+                                    poses_dir=Path(args.poses) if args.poses else None)
     from drapecap.cli.evaluate import print_table
 
     print()

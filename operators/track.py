@@ -6,7 +6,7 @@ import bpy
 
 from ..core.cloth import DrapeParams
 from ..core.rig.pose_bones import bone_locals
-from ..core.tracker.settings import TrackerSettings
+from ..core.tracker.settings import IcpSettings, SegmentationSettings, TrackerSettings
 from ..core.tracker.track import TrackingError, track
 from .generator_runner import GeneratorOperatorMixin, UserError
 from ..core.tracker.wind_search import wind_heading
@@ -56,8 +56,7 @@ class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
         start = self.frame_start or scene.frame_start
         end = self.frame_end or scene.frame_end
         self._arm = bpy.data.objects.get(self.armature)
-        self._session = build_session(scene, self.armature, self.body, start, end, self.bone_map, self.skirt,
-                                      drape_params=DrapeParams(ring_coupling_every=self.ring_coupling))
+        self._session = build_session(scene, self.armature, self.body, start, end, self.bone_map, self.skirt)
         s = self._session
         self._cache = None
         if s.model.skirt is not None:
@@ -65,7 +64,9 @@ class DRAPECAP_OT_track(GeneratorOperatorMixin, bpy.types.Operator):
             rest, _ = read_rest_shape(skirt, self._arm)
             self._cache = SkirtCache(skirt, s.model.skirt, rest, self.cache_path or default_cache_path(skirt), start)
         start_pose = read_chain_pose(self._arm, s.subject, frame=start) if self.use_armature_pose else None
-        settings = TrackerSettings(segment=self.use_segmentation, icp_iterations=self.icp_iterations)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=self.use_segmentation),
+                                   icp=IcpSettings(iterations=self.icp_iterations),
+                                   cloth=DrapeParams(ring_coupling_every=self.ring_coupling))
         if not self.use_segmentation and any(p is None for p in s.plates):
             s.close()
             raise UserError("tracking without segmentation needs a background plate for every camera")

@@ -10,7 +10,6 @@ import cv2
 import numpy as np
 
 from ..core.camera import Camera
-from ..core.cloth import DrapeParams
 from ..core.footage import FootageError, FootageSource, open_source
 from ..core.footage.fit import fit_to_calibration
 from ..core.rig import RigError
@@ -65,26 +64,23 @@ def read_plate(path: str, cam: Camera) -> np.ndarray:
     return fit_to_calibration(cv2.cvtColor(img, cv2.COLOR_BGR2RGB), cam.size)
 
 
-def _skirt_model(name: str, arm: bpy.types.Object, subject: SubjectChain, skin, mesh,
-                 params: DrapeParams | None = None) -> SkirtModel:
+def _skirt_model(name: str, arm: bpy.types.Object, subject: SubjectChain, skin, mesh) -> SkirtModel:
     obj = bpy.data.objects.get(name)
     if obj is None or obj.type != "MESH":
         raise UserError(f"skirt '{name}' is not a mesh object in this file")
     V, F = read_rest_shape(obj, arm)
     try:
         return skirt_model_from_mesh(skin, np.asarray(mesh.triangles), V, F, subject.frame.up, subject.frame.forward,
-                                     subject.armature.head(subject.roles["pelvis"]), params=params, name=obj.name)
+                                     subject.armature.head(subject.roles["pelvis"]), name=obj.name)
     except ValueError as exc:
         raise UserError(f"skirt '{name}': {exc}") from None
 
 
 def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, frame_start: int, frame_end: int,
-                  bone_map_path: str = "", skirt_name: str = "", max_body_vertices: int = 0,
-                  drape_params: DrapeParams | None = None) -> TrackSession:
+                  bone_map_path: str = "", skirt_name: str = "", max_body_vertices: int = 0) -> TrackSession:
     """Validate the scene for tracking and convert it; raises UserError naming what is wrong.
 
     ``skirt_name``: the skirt mesh to drape in the fit (paper §4); empty to track without the cloth model.
-    ``drape_params``: the skirt's draping settings (default: ``DrapeParams()``, the paper's draping).
     ``max_body_vertices``: a denser body mesh is simplified to about this many vertices for tracking (0: as is).
     """
     arm = bpy.data.objects.get(armature_name)
@@ -107,7 +103,7 @@ def build_session(scene: bpy.types.Scene, armature_name: str, body_name: str, fr
         mesh = read_skinned_mesh(body, arm, max_vertices=max_body_vertices or None)
         skin = subject_skin(subject, mesh)
         check_writable(arm, written_bones(subject))
-        skirt = _skirt_model(skirt_name, arm, subject, skin, mesh, drape_params) if skirt_name else None
+        skirt = _skirt_model(skirt_name, arm, subject, skin, mesh) if skirt_name else None
     except (RigError, ValueError) as exc:
         raise UserError(str(exc)) from None
     cameras = [camera_from_object(o) for o in cams]

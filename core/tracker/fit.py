@@ -11,6 +11,7 @@ from typing import Sequence
 import numpy as np
 
 from ..camera import Camera
+from ..cloth import DrapeParams
 from ..correspondence import ViewTarget, mask_iou, match_rim_to_contour, silhouette_error
 from ..pose.correspondences import LineCorrespondences
 from ..pose.sampling import best_of_samples
@@ -21,13 +22,15 @@ from .skirt_model import ClothState
 from .timing import StageTimer
 
 
-def pose_model(model: BodyModel, x: np.ndarray, cloth: ClothState | None, timer: StageTimer) -> PosedModel:
-    """``model.pose`` timed: skinning under "silhouette", draping under "drape"."""
+def pose_model(model: BodyModel, x: np.ndarray, cloth: ClothState | None, drape: DrapeParams,
+               timer: StageTimer) -> PosedModel:
+    """``model.pose`` (the skirt draped with ``drape``, ``TrackerSettings.cloth``) timed: skinning under
+    "silhouette", draping under "drape"."""
     if model.skirt is None:
         with timer("silhouette"):
             return model.pose(x)
     t0 = time.perf_counter()
-    posed = model.pose(x, cloth)
+    posed = model.pose(x, cloth, drape)
     total = time.perf_counter() - t0
     drape = posed.skirt.result.times.get("total", 0.0) if posed.skirt is not None else 0.0
     timer.seconds["drape"] += min(drape, total)
@@ -45,8 +48,8 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
     outline pulls on those joints; the next round re-drapes on the new pose.
     """
     iterations = 0
-    posed = pose_model(model, x, cloth, timer)
-    for _ in range(settings.icp_iterations):
+    posed = pose_model(model, x, cloth, settings.cloth, timer)
+    for _ in range(settings.icp.iterations):
         cam_idx, model_idx, pixels, weights = [], [], [], []
         for ci, (cam, target) in enumerate(zip(cameras, targets)):
             if target is None:
@@ -57,8 +60,8 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
             if rim_idx.size == 0:
                 continue
             with timer("correspond"):
-                mi, uv, w = match_rim_to_contour(rim_idx, rim_uv, target, settings.max_points_per_view,
-                                                settings.symmetric)
+                mi, uv, w = match_rim_to_contour(rim_idx, rim_uv, target, settings.icp.max_points_per_view,
+                                                settings.icp.symmetric)
                 if model.skirt is not None:  # the draped skirt is only an approximation of the cloth
                     w = w * skirt_row_weights(model, posed, mi, settings)
             cam_idx.append(np.full(mi.size, ci))
@@ -70,35 +73,35 @@ def fit_to_targets(model: BodyModel, cameras: Sequence[Camera], targets: Sequenc
         with timer("solve"):
             corr = LineCorrespondences.from_pixels(cameras, np.concatenate(cam_idx), np.concatenate(model_idx),
                                                    np.concatenate(pixels), np.concatenate(weights))
-            sol = solve_pose(posed.skin, corr, posed.x, settings.solver, prior)
+            sol = solve_pose(posed.skin, corr, posed.x, settings.icp.solver, prior)
         iterations += sol.iterations
         step = np.abs(model.chain.local(posed.x, sol.pose)).max()
-        posed = pose_model(model, sol.pose, posed.cloth if posed.skirt is not None else cloth, timer)
-        if step < settings.icp_tolerance:
+        posed = pose_model(model, sol.pose, posed.cloth if posed.skirt is not None else cloth, settings.cloth, timer)
+        if step < settings.icp.tolerance:
             break
     return posed, iterations
 
 
 def skirt_row_weights(model: BodyModel, posed: PosedModel, model_idx: np.ndarray, settings: TrackerSettings
                       ) -> np.ndarray:
-    """(M,) weight factor of each correspondence's model point: 1 on the body, ``pelvis_rim_weight`` on body
-    vertices bound to the pelvis (the lower torso above the waistband), ``covered_body_weight`` (when set) on
-    body vertices the skirt covers in the rest pose (BodyModel.covered), ``skirt_weight`` on the draped skirt,
-    ``skirt_waist_weight`` (when set) on skirt particles that hang from the pelvis (the waist's free cloth, whose
-    outline moves with the hidden pelvis' tilt rather than with the legs)."""
+    """(M,) weight factor of each correspondence's model point (``settings.skirt``): 1 on the body,
+    ``pelvis_rim_weight`` on body vertices bound to the pelvis (the lower torso above the waistband),
+    ``covered_body_weight`` (when set) on body vertices the skirt covers in the rest pose (BodyModel.covered),
+    ``weight`` on the draped skirt, ``waist_weight`` (when set) on skirt particles that hang from the pelvis (the
+    waist's free cloth, whose outline moves with the hidden pelvis' tilt rather than with the legs)."""
     n = model.skin.n_vertices
     out = np.ones(model_idx.size)
     body = np.flatnonzero(model_idx < n)
-    out[body[model.root_bound[model_idx[body]]]] = settings.pelvis_rim_weight
-    if settings.covered_body_weight is not None:
-        out[body[model.covered[model_idx[body]]]] = settings.covered_body_weight
+    out[body[model.root_bound[model_idx[body]]]] = settings.skirt.pelvis_rim_weight
+    if settings.skirt.covered_body_weight is not None:
+        out[body[model.covered(settings.cloth)[model_idx[body]]]] = settings.skirt.covered_body_weight
     on = model_idx >= n
     if not on.any() or posed.skirt is None:
         return out
-    out[on] = settings.skirt_weight
-    if settings.skirt_waist_weight is not None:
+    out[on] = settings.skirt.weight
+    if settings.skirt.waist_weight is not None:
         waist = posed.skirt.joints[model_idx[on] - n] == model.skirt.root_joint
-        out[np.flatnonzero(on)[waist]] = settings.skirt_waist_weight
+        out[np.flatnonzero(on)[waist]] = settings.skirt.waist_weight
     return out
 
 
@@ -117,8 +120,8 @@ def resample(model: BodyModel, cameras, targets, posed: PosedModel, prior, setti
              timer: StageTimer):
     """Sampling of neighbouring start poses (§2.4): keep the one with the smallest silhouette error."""
     chain = model.chain
-    spreads = np.full(chain.layout.size, np.deg2rad(settings.sample_spread_deg))
-    spreads[3:6] = settings.sample_spread_m
+    spreads = np.full(chain.layout.size, np.deg2rad(settings.icp.sample_spread_deg))
+    spreads[3:6] = settings.icp.sample_spread_m
     spent = [0]
     cloth = posed.cloth
 
@@ -130,6 +133,6 @@ def resample(model: BodyModel, cameras, targets, posed: PosedModel, prior, setti
     def error_of(p: PosedModel) -> float:
         return silhouette_error(silhouette_ious(model, cameras, targets, p, timer))
 
-    result = best_of_samples(chain, posed.x, solve, error_of, spreads, settings.samples, seed=settings.seed)
+    result = best_of_samples(chain, posed.x, solve, error_of, spreads, settings.icp.samples, seed=settings.seed)
     ious = silhouette_ious(model, cameras, targets, result.best, timer)
     return result.best, float(result.best_error), ious, spent[0], len(result.starts)

@@ -40,13 +40,14 @@ def segment_all(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     """
     with timer("silhouette"):
         priors = [model.mask(posed, cam) for cam in cameras]
+    level_set = settings.segmentation.level_set if settings.segmentation.enabled else None  # None: plate difference
     masks: list[np.ndarray | None] = []
     with timer("segment"):
         for ci, image in enumerate(images):
             plate = plates[ci] if plates is not None else None
-            masks.append(None if image is None else segment_mask(image, priors[ci], plate, settings.segmentation if settings.segment else None))
-        if previous is not None and settings.transient_filter:
-            masks = temporal_vote(masks, [previous], radius_fraction=settings.transient_radius)
+            masks.append(None if image is None else segment_mask(image, priors[ci], plate, level_set))
+        if previous is not None and settings.segmentation.transient_filter:
+            masks = temporal_vote(masks, [previous], radius_fraction=settings.segmentation.transient_radius)
         return [None if m is None else target_from_mask(m) for m in masks]
 
 
@@ -61,12 +62,12 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     timer = timer or StageTimer()
     with timer("segment"):  # a broken view is as good as a missing one, for the whole frame
         images = [None if im is None or broken_view(im, plates[ci] if plates is not None else None,
-                                                          settings.broken_view_fraction) else im
+                                                          settings.segmentation.broken_view_fraction) else im
                   for ci, im in enumerate(images)]
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
     prior = tracking_prior(model, settings, x_pred if prior_pose is None else prior_pose)
-    posed = pose_model(model, x_pred, cloth, timer)
+    posed = pose_model(model, x_pred, cloth, settings.cloth, timer)
     iterations = 0
     targets: list[ViewTarget | None] = []
     ious = np.full(len(cameras), np.nan)
@@ -77,15 +78,15 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
         iterations += it
         ious = silhouette_ious(model, cameras, targets, posed, timer)
         # the wind is searched with the pose fixed, then the next alternation fits the pose with it
-        if model.skirt is not None and settings.wind_search_rounds > 0 and (k < outer - 1 or outer == 1):
+        if model.skirt is not None and settings.wind.rounds > 0 and (k < outer - 1 or outer == 1):
             posed, ious = estimate_wind(model, cameras, targets, posed, ious, settings, timer)
-        tilt_here = k >= outer - settings.tilt_search_alternations  # the last alternations only
-        if model.skirt is not None and settings.tilt_search_deg > 0 and tilt_here:
+        tilt_here = k >= outer - settings.tilt.alternations  # the last alternations only
+        if model.skirt is not None and settings.tilt.search_deg > 0 and tilt_here:
             posed, ious, it = search_pelvis_tilt(model, cameras, targets, posed, ious, prior, settings, timer)
             iterations += it
     error = silhouette_error(ious)
     tried = 0
-    if settings.samples > 1 and error > settings.resample_error and any(t is not None for t in targets):
+    if settings.icp.samples > 1 and error > settings.icp.resample_error and any(t is not None for t in targets):
         posed, error, ious, it, tried = resample(model, cameras, targets, posed, prior, settings, timer)
         iterations += it
     timer.seconds["total"] = time.perf_counter() - t0

@@ -16,6 +16,7 @@ import cv2
 import numpy as np
 
 from ..camera import Camera, intersect_rays
+from ..cloth import DrapeParams
 from ..correspondence import ViewTarget, silhouette_error, target_from_mask
 from ..kinematics.chain import KinematicChain
 from ..kinematics.twist import exp_so3, log_se3
@@ -23,7 +24,7 @@ from ..segmentation import foreground_masks, hull_masks, segment_mask, temporal_
 from .fit import fit_to_targets, pose_model, silhouette_ious
 from .model import BodyModel
 from .priors import neutral_prior
-from .settings import TrackerSettings
+from .settings import TrackerSettings, with_icp_iterations
 from .timing import StageTimer
 
 
@@ -81,19 +82,19 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     the better one first. A subject standing straight looks much the same from behind (only the feet and
     the knees' bending direction tell), so the tracker keeps both until the first frame is fitted.
 
-    The search runs on images downscaled to about ``settings.search_height_px`` rows: the rest pose placed at the
+    The search runs on images downscaled to about ``settings.start.search_height_px`` rows: the rest pose placed at the
     silhouettes' centre at every heading, each with straight legs and a stride either way (a skirt makes
     the outline round, so only the legs tell the heading); at the two best headings a grid of hip and knee
-    flexions and one leg raised (:func:`leg_grid`); the best ``settings.search_refined`` are refined at full
+    flexions and one leg raised (:func:`leg_grid`); the best ``settings.start.refined`` are refined at full
     resolution with the first frame's ICP budget and the best of those is kept.
 
     The plate differences are first made consistent (core.segmentation.consistent_masks): confirmed by the next
     frames' (``later_images``, one image list per frame) and by the other views' visual hull. Every fit of the
-    search weights the pelvis' rim by ``settings.search_pelvis_rim_weight`` (when set) instead of
-    ``settings.pelvis_rim_weight``.
+    search weights the pelvis' rim by ``settings.start.pelvis_rim_weight`` (when set) instead of
+    ``settings.skirt.pelvis_rim_weight``.
     """
-    if settings.search_pelvis_rim_weight is not None:
-        settings = replace(settings, pelvis_rim_weight=settings.search_pelvis_rim_weight)
+    if settings.start.pelvis_rim_weight is not None:
+        settings = replace(settings, skirt=replace(settings.skirt, pelvis_rim_weight=settings.start.pelvis_rim_weight))
     masks = consistent_first_masks(cameras, images, plates, later_images, settings)
     usable = [(c, m) for c, m in zip(cameras, masks) if m is not None and m.any()]
     if len(usable) < 2:
@@ -102,15 +103,17 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     centre = silhouette_centre([c for c, _ in usable], [m for _, m in usable])
     targets = [initial_target(img, m, plates[i] if plates is not None else None, settings)
                for i, (img, m) in enumerate(zip(images, masks))]
-    scale = min(1.0, settings.search_height_px / max(c.size[1] for c in cameras))
+    scale = min(1.0, settings.start.search_height_px / max(c.size[1] for c in cameras))
     small_cams, small_targets = _downscaled(cameras, targets, scale)
-    coarse = replace(settings, icp_iterations=max(2, settings.icp_iterations // 3))
+    coarse = with_icp_iterations(settings, max(2, settings.icp.iterations // 3))
 
     def solve(x, s=settings, cams=cameras, tg=targets):
-        return fit_to_targets(model, cams, tg, x, neutral_prior(model, x, settings.neutral_weight), s, timer)[0].x
+        prior = neutral_prior(model, x, settings.priors.neutral_weight)
+        return fit_to_targets(model, cams, tg, x, prior, s, timer)[0].x
 
     def error(x, cams=cameras, tg=targets):
-        return silhouette_error(silhouette_ious(model, cams, tg, pose_model(model, x, None, timer), timer))
+        return silhouette_error(silhouette_ious(model, cams, tg, pose_model(model, x, None, settings.cloth, timer),
+                                                timer))
 
     def search(x):
         return solve(x, coarse, small_cams, small_targets)
@@ -118,28 +121,28 @@ def search_candidates(model: BodyModel, cameras: Sequence[Camera], images: Seque
     def search_error(x):
         return error(x, small_cams, small_targets)
 
-    stride = np.deg2rad(settings.initial_stride_deg)
-    centre = _placed_centre(model, small_cams, centre, timer)
-    at_headings = [leg for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.headings)
+    stride = np.deg2rad(settings.start.stride_deg)
+    centre = _placed_centre(model, small_cams, centre, settings.cloth, timer)
+    at_headings = [leg for x in heading_candidates(model.chain, model.rest_centroid(), centre, settings.start.headings)
                    for leg in _with_legs(model.chain, x, start_leg_configs(stride))]
     fits = []
     for x in at_headings:
         fits.append(search(x))
         yield
-    errs = np.array([search_error(x) for x in fits]).reshape(len(settings.headings), -1).min(axis=1)
+    errs = np.array([search_error(x) for x in fits]).reshape(len(settings.start.headings), -1).min(axis=1)
     best_headings = np.argsort(errs)[:2]
     # at the two best headings: a grid of hip and knee flexions, started from each heading's best fit
-    k = len(fits) // len(settings.headings)
-    per_heading = [fits[i * k:(i + 1) * k] for i in range(len(settings.headings))]
+    k = len(fits) // len(settings.start.headings)
+    per_heading = [fits[i * k:(i + 1) * k] for i in range(len(settings.start.headings))]
     starts = [leg for h in best_headings for leg in leg_grid(model.chain, per_heading[h][0], settings)]
     coarse_fits = []
     for x in starts:
         coarse_fits.append(search(x))
         yield
     coarse_fits += [f for h in best_headings for f in per_heading[h]]
-    best_few = np.argsort([search_error(x) for x in coarse_fits])[:settings.search_refined]
+    best_few = np.argsort([search_error(x) for x in coarse_fits])[:settings.start.refined]
     # refined with the first frame's own ICP budget: a fit stopped early ranks by how far it got, not by its basin
-    refine = replace(settings, icp_iterations=settings.first_icp_iterations)
+    refine = with_icp_iterations(settings, settings.first_icp_iterations)
     refined = []
     for i in best_few:
         refined.append(solve(coarse_fits[i], refine))
@@ -160,19 +163,20 @@ def consistent_first_masks(cameras: Sequence[Camera], images: Sequence[np.ndarra
         return foreground_masks(imgs, plates) or [None] * len(imgs)
 
     masks = differences(images)
-    if not settings.consistent_first_masks:
+    if not settings.start.consistent_masks:
         return masks
     masks = temporal_vote(masks, [differences(imgs) for imgs in later_images])
-    return hull_masks(cameras, masks, voxel=settings.hull_voxel_m)
+    return hull_masks(cameras, masks, voxel=settings.start.hull_voxel_m)
 
 
-def _placed_centre(model: BodyModel, cameras: Sequence[Camera], centre: np.ndarray, timer: StageTimer) -> np.ndarray:
+def _placed_centre(model: BodyModel, cameras: Sequence[Camera], centre: np.ndarray, drape: DrapeParams,
+                   timer: StageTimer) -> np.ndarray:
     """Where to put the rest model's vertex centroid so that its *silhouettes'* centre lands on ``centre``
     ((3,) m, from the footage's masks). The two differ by metres' fractions for a body whose area is not
     spread like its vertices (a skirt adds outline around the hips): one correction step, measured on the
     rest model placed at ``centre`` with its masks' rays intersected like the footage's."""
     x = heading_candidates(model.chain, model.rest_centroid(), centre, [0.0])[0]
-    posed = pose_model(model, x, None, timer)
+    posed = pose_model(model, x, None, drape, timer)
     with timer("silhouette"):
         masks = [model.mask(posed, c) for c in cameras]
     try:
@@ -223,15 +227,15 @@ def initial_target(image: np.ndarray | None, mask: np.ndarray | None, plate: np.
     (started from the difference grown by a few pixels), which is cleaner in shadows."""
     if image is None or mask is None or not mask.any():
         return None
-    if settings.segment:
+    if settings.segmentation.enabled:
         grown = cv2.dilate(mask.astype(np.uint8), np.ones((9, 9), np.uint8)).astype(bool)
-        return target_from_mask(segment_mask(image, grown, plate, settings.segmentation))
+        return target_from_mask(segment_mask(image, grown, plate, settings.segmentation.level_set))
     return target_from_mask(mask)
 
 
 def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray]:
     """Start poses with every combination of the grid's hip flexions and knee flexions on both legs, and each
-    of ``settings.initial_raised_legs_deg`` on either leg with either sign of the hip DoF (the other leg straight).
+    of ``settings.start.raised_legs_deg`` on either leg with either sign of the hip DoF (the other leg straight).
 
     Uses the DoF names ``thigh.<side>:0`` (hip flexion) and ``shin.<side>:0`` (knee flexion) of the
     subject chain; chains without them get ``x`` alone.
@@ -242,10 +246,10 @@ def leg_grid(chain, x: np.ndarray, settings: TrackerSettings) -> list[np.ndarray
         idx = [lay.index(n) for n in names]
     except Exception:
         return [x]
-    hips = np.deg2rad(settings.initial_hip_grid_deg)
-    knees = np.deg2rad(settings.initial_knee_grid_deg)
+    hips = np.deg2rad(settings.start.hip_grid_deg)
+    knees = np.deg2rad(settings.start.knee_grid_deg)
     legs = [[hl, kl, hr, kr] for hl in hips for kl in knees for hr in hips for kr in knees]
-    for hip, knee in np.deg2rad(np.reshape(settings.initial_raised_legs_deg, (-1, 2))):
+    for hip, knee in np.deg2rad(np.reshape(settings.start.raised_legs_deg, (-1, 2))):
         for h in (hip, -hip):  # which sign of the DoF lifts the thigh forward depends on the rig
             legs += [[h, knee, 0.0, knees[0]], [0.0, knees[0], h, knee]]
     out = []

@@ -2,7 +2,7 @@
 
 A skirt to below the knees hides which way each thigh points: a thigh forward and one as far behind, with the
 shank in the same place, give nearly the same silhouettes. The tracker's first frame tries both (see
-``TrackerSettings.mirrored_thigh_starts``).
+``TrackerSettings.start.mirrored_thigh_starts``).
 
 Uses the subject chain's joint names ``thigh.<side>`` (hip: DoF 0 flexion), ``shin.<side>`` (knee: DoF 0
 flexion) and ``foot.<side>`` (ankle).

@@ -11,8 +11,11 @@ from ..mesh import orient_outward
 from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.skinning import Skin
 from ..camera import Camera
+from ..cloth import DrapeParams
 from ..silhouette import ModelSilhouette, SilhouetteRenderer
 from .skirt_model import ClothState, DrapedSkirt, SkirtModel
+
+_DEFAULT_DRAPE = DrapeParams()  # the draping of poses asked for without one (tests, benches)
 
 
 @dataclass
@@ -73,8 +76,9 @@ class BodyModel:
         # masks and rims of the posed model; the edge topology is built once here
         self.renderer = SilhouetteRenderer(faces, n, rim_tolerance=0.75, cull_backfaces=True, name=self.skin.name,
                                            double_sided=double)
-        self._last: tuple[bytes, ClothState | None, PosedModel] | None = None
+        self._last: tuple[bytes, ClothState | None, DrapeParams, PosedModel] | None = None
         self._body_masks: tuple[bytes, dict[str, np.ndarray]] = (b"", {})  # pose -> camera name -> mask
+        self._covered: tuple[DrapeParams, np.ndarray] | None = None
 
     @property
     def chain(self) -> KinematicChain:
@@ -88,44 +92,48 @@ class BodyModel:
         skin = self.skin  # KinematicChain orders its joints depth-first from the root: the root is joint 0
         return np.where(skin.influence_joints == 0, skin.influence_weights, 0.0).sum(axis=1) >= 0.5
 
-    @cached_property
-    def covered(self) -> np.ndarray:
-        """(N,) bool: body vertices the skirt draped on the rest pose covers
-        (core.tracker.skirt_model.SkirtModel.covers; all False without a skirt). The images show cloth there;
-        where the draped skirt's coarse faces or its different shape let such a vertex show on the model's
-        outline, it is matched to the real cloth's."""
+    def covered(self, drape: DrapeParams | None = None) -> np.ndarray:
+        """(N,) bool: body vertices the skirt draped (with ``drape``, default ``DrapeParams()``) on the rest pose
+        covers (core.tracker.skirt_model.SkirtModel.covers; all False without a skirt). The images show cloth
+        there; where the draped skirt's coarse faces or its different shape let such a vertex show on the model's
+        outline, it is matched to the real cloth's. Remembered for the last ``drape``."""
         if self.skirt is None:
             return np.zeros(self.skin.n_vertices, bool)
-        fk, V = self.posed(self.chain.rest_pose())
-        rest = self.skirt.drape(fk, V).result.draped_local
-        return self.skirt.covers(self.skin.rest_vertices, rest)
+        drape = _DEFAULT_DRAPE if drape is None else drape
+        if self._covered is None or self._covered[0] is not drape:
+            fk, V = self.posed(self.chain.rest_pose())
+            rest = self.skirt.drape(fk, V, drape).result.draped_local
+            self._covered = (drape, self.skirt.covers(self.skin.rest_vertices, rest))
+        return self._covered[1]
 
     def posed(self, x: np.ndarray) -> tuple[ChainPose, np.ndarray]:
         """Forward kinematics of pose ``x`` and the (N, 3) posed vertices, metres."""
         fk = self.chain.forward(x)
         return fk, self.skin.pose_points(fk)
 
-    def pose(self, x: np.ndarray, cloth: ClothState | None = None) -> PosedModel:
-        """The model posed at ``x``, the skirt draped on it continuing from ``cloth`` (wind, warm start).
+    def pose(self, x: np.ndarray, cloth: ClothState | None = None, drape: DrapeParams | None = None) -> PosedModel:
+        """The model posed at ``x``, the skirt draped on it (with ``drape``, default ``DrapeParams()``; the tracker
+        gives ``TrackerSettings.cloth``) continuing from ``cloth`` (wind, warm start).
 
-        The last call is remembered: asking again for the same pose and state costs nothing.
+        The last call is remembered: asking again for the same pose, state and draping costs nothing.
         """
         x = np.asarray(x, dtype=np.float64)
         key = x.tobytes()
+        drape = _DEFAULT_DRAPE if drape is None else drape
         if self._last is not None and self._last[0] == key:
-            if self._last[1] is cloth:
-                return self._last[2]
-            last = self._last[2]  # the same pose, another cloth state: the body is posed already
+            if self._last[1] is cloth and self._last[2] is drape:
+                return self._last[3]
+            last = self._last[3]  # the same pose, another cloth state: the body is posed already
             fk, V = last.fk, last.vertices[:self.skin.n_vertices]
         else:
             fk, V = self.posed(x)
         if self.skirt is None:
             out = PosedModel(x.copy(), fk, V, self.skin)
         else:
-            draped = self.skirt.drape(fk, V, cloth.wind if cloth else None, cloth.start if cloth else None)
+            draped = self.skirt.drape(fk, V, drape, cloth.wind if cloth else None, cloth.start if cloth else None)
             out = PosedModel(x.copy(), fk, np.concatenate([V, draped.points]),
                              Skin.concatenate([self.skin, draped.skin], name=self.skin.name), draped)
-        self._last = (key, cloth, out)
+        self._last = (key, cloth, drape, out)
         return out
 
     def silhouette(self, posed: PosedModel, camera: Camera) -> ModelSilhouette:

@@ -79,26 +79,26 @@ def search_pelvis_tilt(model: BodyModel, cameras, targets, posed: PosedModel, io
                        settings: TrackerSettings, timer: StageTimer) -> tuple[PosedModel, np.ndarray, int]:
     """Pelvis tilt with both hips compensating (core.tracker.pelvis_tilt), searched with the silhouette error.
 
-    Each round tries the tilt by +-``tilt_search_deg`` (halving when neither is better); a better one is
+    Each round tries the tilt by +-``settings.tilt.search_deg`` (halving when neither is better); a better one is
     refitted from and kept when the fit's error is lower still. Returns (model, ious, solver iterations).
     """
     best, best_ious = posed, ious
     best_err = silhouette_error(ious)
-    step, iterations = settings.tilt_search_deg, 0
-    for _ in range(settings.tilt_search_rounds):
+    step, iterations = settings.tilt.search_deg, 0
+    for _ in range(settings.tilt.rounds):
         improved = False
         for sign in (1.0, -1.0):
             x = tilted(model.chain, best.x, sign * step)
             if x is None:
                 return best, best_ious, iterations
             x = model.chain.clamp(x)
-            trial = pose_model(model, x, best.cloth, timer)
+            trial = pose_model(model, x, best.cloth, settings.cloth, timer)
             trial_ious = silhouette_ious(model, cameras, targets, trial, timer)
             trial_err = silhouette_error(trial_ious)
-            if trial_err >= best_err - settings.wind_min_gain:
+            if trial_err >= best_err - settings.tilt.min_gain:
                 continue
             best, best_ious, best_err, improved = trial, trial_ious, trial_err, True
-            if settings.tilt_refit:
+            if settings.tilt.refit:
                 fitted, it = fit_to_targets(model, cameras, targets, x, prior, settings, timer, best.cloth)
                 iterations += it
                 fitted_ious = silhouette_ious(model, cameras, targets, fitted, timer)

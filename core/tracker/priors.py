@@ -29,19 +29,19 @@ def neutral_prior(model: BodyModel, x: np.ndarray, weight: float) -> TemporalPri
 def upright_prior(model: BodyModel, settings: TrackerSettings) -> TiltPrior | None:
     """With a skirt, a weak pull of the pelvis tilt towards the rig's rest pose (upright): the skirt hides the
     pelvis, and tilting it with both hips turned back leaves the visible legs in place (core.tracker.pelvis_tilt)."""
-    if model.skirt is None or settings.tilt_prior_weight <= 0:
+    if model.skirt is None or settings.priors.tilt_weight <= 0:
         return None
     dofs = tilt_dofs(model.chain)
     if dofs is None:
         return None
-    return TiltPrior(axis=dofs[0], up=np.array([0.0, 0.0, 1.0]), target=0.0, weight=settings.tilt_prior_weight)
+    return TiltPrior(axis=dofs[0], up=np.array([0.0, 0.0, 1.0]), target=0.0, weight=settings.priors.tilt_weight)
 
 
 def prior_weights(model: BodyModel, settings: TrackerSettings) -> np.ndarray:
     """(P,) temporal-prior weights in the solver's increment parametrisation."""
-    w = np.full(model.chain.layout.size, settings.prior_angle_weight)
-    w[:3] = settings.prior_root_rotation_weight
-    w[3:6] = settings.prior_root_weight
+    w = np.full(model.chain.layout.size, settings.priors.angle_weight)
+    w[:3] = settings.priors.root_rotation_weight
+    w[3:6] = settings.priors.root_weight
     return w
 
 
@@ -50,24 +50,25 @@ def tracking_prior(model: BodyModel, settings: TrackerSettings, pull: np.ndarray
     (each quadratic pull combined with the temporal one: weights summed, target their weighted mean); None
     without any weight.
 
-    - The hips' long-axis rotations, by ``settings.hip_rotation_neutral_weight``, with a skirt or ankles that can
+    - The hips' long-axis rotations, by ``settings.priors.hip_rotation_neutral_weight``, with a skirt or ankles that can
       turn the toes: under a skirt a hidden thigh's rotation is seen only through the knee's bend, and a small
       spurious bend lets it wander to its limit; with the knee straight it is traded against the ankle's
       adduction (below), skirt or not.
-    - The ankles' adduction (toes in / out), by ``settings.ankle_adduction_neutral_weight`` divided by
-      ``1 + (predicted angle / ankle_adduction_neutral_scale_deg)^2`` (a clearly turned foot is pulled less): with
-      the knee straight, turning the foot and turning the whole leg about its long axis draw the same outline.
+    - The ankles' adduction (toes in / out), by ``settings.priors.ankle_adduction_neutral_weight`` divided by
+      ``1 + (predicted angle / settings.priors.ankle_adduction_neutral_scale_deg)^2`` (a clearly turned foot is
+      pulled less): with the knee straight, turning the foot and turning the whole leg about its long axis draw the
+      same outline.
     """
     weights = prior_weights(model, settings)
     pose = pull.copy()
     adduction = ankle_dofs(model.chain, 1)
-    if settings.hip_rotation_neutral_weight > 0 and (model.skirt is not None or adduction):
+    if settings.priors.hip_rotation_neutral_weight > 0 and (model.skirt is not None or adduction):
         idx = hip_dofs(model.chain, 2)
-        _pull_to_rest(pose, weights, idx, np.full(len(idx), settings.hip_rotation_neutral_weight))
-    if settings.ankle_adduction_neutral_weight > 0 and adduction:
-        neutral = np.full(len(adduction), settings.ankle_adduction_neutral_weight)
-        if settings.ankle_adduction_neutral_scale_deg > 0:
-            neutral /= 1.0 + (np.degrees(pull[adduction]) / settings.ankle_adduction_neutral_scale_deg) ** 2
+        _pull_to_rest(pose, weights, idx, np.full(len(idx), settings.priors.hip_rotation_neutral_weight))
+    if settings.priors.ankle_adduction_neutral_weight > 0 and adduction:
+        neutral = np.full(len(adduction), settings.priors.ankle_adduction_neutral_weight)
+        if settings.priors.ankle_adduction_neutral_scale_deg > 0:
+            neutral /= 1.0 + (np.degrees(pull[adduction]) / settings.priors.ankle_adduction_neutral_scale_deg) ** 2
         _pull_to_rest(pose, weights, adduction, neutral)
     if not np.any(weights > 0):
         return None

@@ -53,7 +53,9 @@ class SkirtModel:
         sampler: the body mesh's collision sampling pattern (built once from the rest mesh).
         vertex_joints: (N,) the chain joint with the largest skin weight of every body vertex.
         root_joint: chain index of the root joint (the waistband hangs from it).
-        params: draping parameters.
+
+    How it drapes (core.cloth.DrapeParams) is a tracker setting (``TrackerSettings.cloth``), given to every
+    :meth:`drape`.
     """
 
     chain: KinematicChain
@@ -62,12 +64,11 @@ class SkirtModel:
     sampler: SurfaceSampler
     vertex_joints: np.ndarray
     root_joint: int = 0
-    params: DrapeParams = field(default_factory=DrapeParams)
     _body: tuple[np.ndarray, CollisionBody] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def build(cls, body_skin: Skin, body_faces: np.ndarray, grid: SkirtGrid, pelvis_rest: np.ndarray,
-              params: DrapeParams | None = None, spacing: float = 0.02) -> "SkirtModel":
+              spacing: float = 0.02) -> "SkirtModel":
         """The skirt ``grid`` hanging from ``body_skin``'s root, colliding with its (M, 3) triangles.
 
         Args:
@@ -78,7 +79,7 @@ class SkirtModel:
                                               np.argmax(body_skin.influence_weights, axis=1)]
         root = next(i for i, j in enumerate(body_skin.chain.joints) if j.parent is None)
         return cls(chain=body_skin.chain, grid=grid, pelvis_rest=np.asarray(pelvis_rest, float), sampler=sampler,
-                   vertex_joints=dominant.astype(np.int64), root_joint=root, params=params or DrapeParams())
+                   vertex_joints=dominant.astype(np.int64), root_joint=root)
 
     @property
     def n_particles(self) -> int:
@@ -114,15 +115,16 @@ class SkirtModel:
         self._body = (np.array(body_vertices, dtype=np.float64), body)
         return body
 
-    def drape(self, fk: ChainPose, body_vertices: np.ndarray, wind: Wind | None = None,
+    def drape(self, fk: ChainPose, body_vertices: np.ndarray, params: DrapeParams, wind: Wind | None = None,
               start: np.ndarray | None = None) -> DrapedSkirt:
         """Drape on the body posed at (N, 3) ``body_vertices`` (metres) for the chain pose ``fk``.
 
         Args:
+            params: how to drape (``TrackerSettings.cloth``).
             start: (R, C, 3) pelvis-frame warm start (``DrapeResult.draped_local`` of a nearby pose).
         """
         body = self.collision_body(body_vertices)
-        result = drape_skirt(self.grid, self.pelvis_world(fk), body, self.params, wind, start)
+        result = drape_skirt(self.grid, self.pelvis_world(fk), body, params, wind, start)
         joints = hanging_bones(result, body, self.vertex_joints, waist_bone=self.root_joint).reshape(-1)
         skin = Skin.from_posed_points(self.chain, fk, result.positions.reshape(-1, 3), joints, name=self.grid.name)
         return DrapedSkirt(result=result, joints=joints, skin=skin, wind=wind)
@@ -162,8 +164,7 @@ def pelvis_rest_frame(up: np.ndarray, forward: np.ndarray, origin: np.ndarray) -
 
 def skirt_model_from_mesh(body_skin: Skin, body_faces: np.ndarray, skirt_vertices: np.ndarray,
                           skirt_faces: np.ndarray, up: np.ndarray, forward: np.ndarray, origin: np.ndarray,
-                          rings: int = 20, columns: int = 48, params: DrapeParams | None = None,
-                          name: str = "skirt") -> SkirtModel:
+                          rings: int = 20, columns: int = 48, name: str = "skirt") -> SkirtModel:
     """The skirt model from the user's tube-shaped skirt mesh in the rest pose ((K, 3) world metres, (L, 3)
     triangles), resampled to ``rings`` x ``columns`` particles, hanging from the body's root.
 
@@ -175,4 +176,4 @@ def skirt_model_from_mesh(body_skin: Skin, body_faces: np.ndarray, skirt_vertice
     T = pelvis_rest_frame(up, forward, origin)
     grid = skirt_from_mesh(np.asarray(skirt_vertices, float), np.asarray(skirt_faces), rings, columns,
                            pelvis_world=T, name=name)
-    return SkirtModel.build(body_skin, body_faces, grid, T, params)
+    return SkirtModel.build(body_skin, body_faces, grid, T)

@@ -21,7 +21,7 @@ from .initialise import TrackingError, search_candidates
 from .leg_mirror import leg_sides, mirrored_thigh, switched_sides
 from .model import BodyModel
 from .result import FrameResult
-from .settings import TrackerSettings
+from .settings import TrackerSettings, with_icp_iterations
 from .skirt_model import ClothState
 from .timing import StageTimer
 
@@ -66,11 +66,12 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
     tracked but not yet yielded (the best start so far).
     """
     settings = settings or TrackerSettings()
-    first_settings = replace(settings, prior_angle_weight=settings.neutral_weight, prior_root_rotation_weight=0.0,
-                             prior_root_weight=0.0,
-                             icp_iterations=settings.first_icp_iterations,
-                             tilt_search_deg=settings.tilt_search_deg if settings.first_tilt_search_deg is None
-                             else settings.first_tilt_search_deg)
+    tilt = settings.tilt
+    first_settings = replace(
+        with_icp_iterations(settings, settings.first_icp_iterations),
+        priors=replace(settings.priors, angle_weight=settings.priors.neutral_weight, root_rotation_weight=0.0,
+                       root_weight=0.0),
+        tilt=replace(tilt, search_deg=tilt.search_deg if tilt.first_search_deg is None else tilt.first_search_deg))
     hypotheses: list[list[FrameResult]] | None = None  # competing starts, each with its results so far
     previous_images: list[np.ndarray | None] = []
     try:
@@ -87,13 +88,13 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                 if start_pose is not None:
                     starts = [start_pose.copy()]
                 else:
-                    later = [list(read_images(f)) for f in frames[1:1 + settings.first_vote_frames]]
+                    later = [list(read_images(f)) for f in frames[1:1 + settings.start.vote_frames]]
                     search = search_candidates(model, cameras, images, plates, settings, timer, later)
                     starts = yield from _ticks(search, frame, report_pending)
                 fit = functools.partial(first_frame, model, cameras, images, plates, frame,
                                         settings=first_settings, timer=timer)
                 fitted = yield from _fitted_starts(fit, starts, frame, report_pending)
-                if start_pose is None and settings.mirrored_thigh_starts and model.skirt is not None:
+                if start_pose is None and settings.start.mirrored_thigh_starts and model.skirt is not None:
                     pairs = [(r.pose, side) for r in fitted for side in leg_sides(model.chain)]
                     mirrored = yield from _fitted_starts(fit, [mirrored_thigh(model.chain, x, side)
                                                                for x, side in pairs], frame, report_pending)
@@ -102,7 +103,8 @@ def track(model: BodyModel, cameras: Sequence[Camera], read_images: Callable[[in
                 hypotheses = [[r] for r in fitted]
             else:
                 with timer("segment"):
-                    previous = foreground_masks(previous_images, plates) if settings.transient_filter else None
+                    transient = settings.segmentation.transient_filter
+                    previous = foreground_masks(previous_images, plates) if transient else None
                 for results in hypotheses:
                     history = [r.pose for r in results[-2:]]
                     results.append(track_frame(model, cameras, images, plates, frame,
@@ -157,16 +159,16 @@ def _mean_error(results: list[FrameResult]) -> float:
 def _chosen(hypotheses: list[list[FrameResult]], settings: TrackerSettings) -> list[FrameResult]:
     """The first (best-fitting) start, unless another one's mean silhouette error is lower by the margin."""
     best = min(hypotheses, key=_mean_error)
-    return best if _mean_error(hypotheses[0]) - _mean_error(best) > settings.start_margin else hypotheses[0]
+    return best if _mean_error(hypotheses[0]) - _mean_error(best) > settings.start.margin else hypotheses[0]
 
 
 def _decided(hypotheses: list[list[FrameResult]], settings: TrackerSettings) -> bool:
     """Whether the competing starts can be told apart: one's mean silhouette error is clearly the lowest
-    after ``start_min_frames``, or ``start_max_frames`` frames have been tracked."""
+    after ``settings.start.min_frames``, or ``settings.start.max_frames`` frames have been tracked."""
     n = len(hypotheses[0])
-    if n >= settings.start_max_frames:
+    if n >= settings.start.max_frames:
         return True
-    if n < settings.start_min_frames:
+    if n < settings.start.min_frames:
         return False
     errors = sorted(_mean_error(rs) for rs in hypotheses)
-    return errors[1] - errors[0] > settings.start_margin
+    return errors[1] - errors[0] > settings.start.margin

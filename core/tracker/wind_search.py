@@ -19,34 +19,35 @@ def estimate_wind(model: BodyModel, cameras, targets, posed: PosedModel, ious: n
     """Wind sampling (paper §3-4): with the pose fixed, try wind directions and forces around the current
     estimate (and no wind) and keep the draping with the smallest silhouette error.
 
-    A coordinate search: each round tries the direction turned by +-``wind_turn_deg`` and the force
-    changed by +-``wind_force_step_deg``; the step sizes halve when nothing improves.
+    A coordinate search: each round tries the direction turned by +-``settings.wind.turn_deg`` and the force
+    changed by +-``settings.wind.force_step_deg``; the step sizes halve when nothing improves.
     """
     best, best_ious = posed, ious
     best_err = silhouette_error(ious)
     wind = posed.skirt.wind if posed.skirt is not None else None
     heading = wind_heading(wind) if wind is not None else 0.0
     force = wind.force_deg if wind is not None else 0.0
-    turn, step = settings.wind_turn_deg, settings.wind_force_step_deg
+    turn, step = settings.wind.turn_deg, settings.wind.force_step_deg
     tried: set[tuple[float, float]] = {(round(heading, 3), round(force, 3))}
     start = posed.skirt.result.draped_local if posed.skirt is not None else None
-    for _ in range(settings.wind_search_rounds):
+    for _ in range(settings.wind.rounds):
         improved = False
         candidates = [(heading + turn, force), (heading - turn, force), (heading, force + step),
                       (heading, max(0.0, force - step))]
         if force == 0.0:  # no wind yet: every direction is a neighbour
-            candidates = [(h, step) for h in np.arange(0.0, 360.0, max(settings.wind_turn_deg, 1.0))]
+            candidates = [(h, step) for h in np.arange(0.0, 360.0, max(settings.wind.turn_deg, 1.0))]
         for h, f in candidates:
-            f = min(f, settings.wind_max_force_deg)
+            f = min(f, settings.wind.max_force_deg)
             key = (round(h % 360.0, 3), round(f, 3))
             if key in tried:
                 continue
             tried.add(key)
-            trial = pose_model(model, posed.x, ClothState(wind=wind_from(h, f), start=start), timer)
+            trial = pose_model(model, posed.x, ClothState(wind=wind_from(h, f), start=start),
+                               settings.cloth, timer)
             trial_ious = silhouette_ious(model, cameras, targets, trial, timer)
             err = silhouette_error(trial_ious)
             # a lifted skirt is explained by the legs under it or by wind: wind must earn its keep
-            if err < best_err - settings.wind_min_gain:
+            if err < best_err - settings.wind.min_gain:
                 best, best_ious, best_err, improved = trial, trial_ious, err, True
         if improved:
             w = best.skirt.wind

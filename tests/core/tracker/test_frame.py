@@ -10,7 +10,8 @@ from drapecap.core.segmentation import foreground_masks
 from drapecap.core.tracker.frame import segment_all
 from drapecap.core.tracker.priors import prior_weights, tracking_prior
 from drapecap.core.tracker.timing import StageTimer
-from drapecap.core.tracker.settings import TrackerSettings
+from drapecap.core.tracker.settings import (PriorSettings, SegmentationSettings,
+                                            TrackerSettings)
 
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras
 from .test_pelvis_tilt import three_dof_ankles
@@ -34,7 +35,7 @@ class TestSegmentAllTransientFilter:
     def test_a_box_of_one_frame_is_cut(self):
         model, cams, plates, x, images = self.scene()
         posed = model.pose(x)
-        settings = TrackerSettings(segment=False, transient_filter=True)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False, transient_filter=True))
         boxed = self.with_box(images)
         plain = segment_all(model, cams, boxed, plates, posed, settings, StageTimer())
         assert plain[0].mask[5:45, 5:45].all()  # the plate difference sees the box
@@ -49,7 +50,7 @@ class TestSegmentAllTransientFilter:
 
     def test_off_keeps_the_box(self):
         model, cams, plates, x, images = self.scene()
-        settings = TrackerSettings(segment=False, transient_filter=False)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False, transient_filter=False))
         previous = foreground_masks(images, plates)
         out = segment_all(model, cams, self.with_box(images), plates, model.pose(x), settings, StageTimer(), previous)
         assert out[0].mask[5:45, 5:45].all()
@@ -62,7 +63,7 @@ class TestTrackingPrior:
     def test_without_the_neutral_pull_it_is_the_temporal_prior(self):
         model = capsule_model()
         pull = np.linspace(-0.3, 0.4, model.chain.layout.size)
-        prior = tracking_prior(model, TrackerSettings(hip_rotation_neutral_weight=0.0), pull)
+        prior = tracking_prior(model, TrackerSettings(priors=PriorSettings(hip_rotation_neutral_weight=0.0)), pull)
         np.testing.assert_array_equal(prior.pose, pull)
         np.testing.assert_array_equal(prior.weights, prior_weights(model, TrackerSettings()))
 
@@ -70,7 +71,7 @@ class TestTrackingPrior:
         model = skirted(capsule_model())
         pull = np.zeros(model.chain.layout.size)
         pull[8], pull[14], pull[9] = 0.3, -0.2, 0.5
-        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=30.0)
+        settings = TrackerSettings(priors=PriorSettings(angle_weight=10.0, hip_rotation_neutral_weight=30.0))
         prior = tracking_prior(model, settings, pull)
         # 10 (x - 0.3)^2 + 30 x^2 = 40 (x - 0.075)^2 + const
         assert prior.pose[8] == pytest.approx(0.075)
@@ -80,8 +81,8 @@ class TestTrackingPrior:
         assert pull[8] == 0.3  # the caller's pose is not changed
 
     def test_with_a_skirt_or_ankles_that_turn_the_toes(self):
-        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=30.0,
-                                   ankle_adduction_neutral_weight=0.0)
+        settings = TrackerSettings(priors=PriorSettings(angle_weight=10.0, hip_rotation_neutral_weight=30.0,
+                                                        ankle_adduction_neutral_weight=0.0))
         turning = three_dof_ankles(lower_body()[0])
         pull = np.full(turning.layout.size, 0.3)
         bare, dressed = (tracking_prior(m, settings, pull) for m in (capsule_model(turning),
@@ -93,7 +94,7 @@ class TestTrackingPrior:
     def test_not_without_a_skirt_on_ankles_that_cannot_turn_the_toes(self):
         model = capsule_model()  # thighs in view, feet without adduction: nothing to trade the hip's rotation with
         pull = np.full(model.chain.layout.size, 0.3)
-        prior = tracking_prior(model, TrackerSettings(hip_rotation_neutral_weight=30.0), pull)
+        prior = tracking_prior(model, TrackerSettings(priors=PriorSettings(hip_rotation_neutral_weight=30.0)), pull)
         np.testing.assert_array_equal(prior.pose, pull)
 
     @pytest.mark.parametrize("scale, neutral_at_10_deg", [(10.0, 15.0), (0.0, 30.0)])
@@ -101,8 +102,9 @@ class TestTrackingPrior:
         model = capsule_model(three_dof_ankles(lower_body()[0]))  # ankles' adduction: DoFs 11 and 18
         pull = np.zeros(model.chain.layout.size)
         pull[18], pull[17] = np.radians(10.0), 0.2
-        settings = TrackerSettings(prior_angle_weight=10.0, hip_rotation_neutral_weight=0.0,
-                                   ankle_adduction_neutral_weight=30.0, ankle_adduction_neutral_scale_deg=scale)
+        settings = TrackerSettings(priors=PriorSettings(angle_weight=10.0, hip_rotation_neutral_weight=0.0,
+                                                        ankle_adduction_neutral_weight=30.0,
+                                                        ankle_adduction_neutral_scale_deg=scale))
         prior = tracking_prior(model, settings, pull)
         # a turn of 10 deg at scale 10 halves the pull: 10 (x - p)^2 + 15 x^2 = 25 (x - 10 p / 25)^2 + const
         assert prior.weights[18] == pytest.approx(10.0 + neutral_at_10_deg)
@@ -112,5 +114,5 @@ class TestTrackingPrior:
 
     def test_no_weight_at_all_is_no_prior(self):
         model = capsule_model()
-        settings = TrackerSettings(prior_angle_weight=0.0, prior_root_rotation_weight=0.0, prior_root_weight=0.0)
+        settings = TrackerSettings(priors=PriorSettings(angle_weight=0.0, root_rotation_weight=0.0, root_weight=0.0))
         assert tracking_prior(model, settings, np.zeros(model.chain.layout.size)) is None

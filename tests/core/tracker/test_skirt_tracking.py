@@ -10,7 +10,8 @@ from drapecap.core.cloth import Wind, skirt_from_measures
 from drapecap.core.tracker.fit import skirt_row_weights
 from drapecap.core.tracker.wind_search import wind_from, wind_heading
 from drapecap.core.tracker.model import BodyModel
-from drapecap.core.tracker.settings import TrackerSettings
+from drapecap.core.tracker.settings import (IcpSettings, SegmentationSettings, SkirtSettings, StartSearchSettings,
+                                            TiltSearchSettings, TrackerSettings, WindSearchSettings)
 from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_rest_frame
 from drapecap.core.tracker.track import track
 
@@ -120,7 +121,8 @@ class TestTrackWithSkirt:
         # The footage here is rendered from the kinematic draping itself, so its free waist cloth is exact and
         # carries full weight (the default's 0.2 is for physical cloth, which swings where the draping does not;
         # measured on the 0.5 m skirt: knee 13.3 deg with 0.2, 5.1 with 0.5, 1.9 with full weight).
-        settings = TrackerSettings(segment=False, icp_iterations=6, skirt_waist_weight=None)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False), icp=IcpSettings(iterations=6),
+                                   skirt=SkirtSettings(waist_weight=None))
         start = rough_start(model, truth[0])
         results = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
                              start_pose=start))
@@ -174,8 +176,10 @@ class TestMirroredThighStarts:
             return [start]
 
         monkeypatch.setattr(track_module, "search_candidates", search)
-        settings = TrackerSettings(segment=False, icp_iterations=6, skirt_waist_weight=None, samples=0,
-                                   consistent_first_masks=False)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   icp=IcpSettings(iterations=6, samples=0),
+                                   skirt=SkirtSettings(waist_weight=None),
+                                   start=StartSearchSettings(consistent_masks=False))
         out = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
                          report_pending=True))
         automatic = [r for r in out if not isinstance(r, Pending)]
@@ -210,7 +214,8 @@ class TestEstimateWind:
         x = walk_poses(model, 1)[0]
         images = render_skirted(model, cams, plates, x, wind_from(0.0, 40.0))  # a strong wind in the footage
         targets = [target_from_mask(foreground_mask(im, pl)) for im, pl in zip(images, plates)]
-        settings = TrackerSettings(segment=False, wind_max_force_deg=15.0, wind_search_rounds=4)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   wind=WindSearchSettings(max_force_deg=15.0, rounds=4))
         timer = StageTimer()
         posed = model.pose(x)
         best, ious = estimate_wind(model, cams, targets, posed, silhouette_ious(model, cams, targets, posed, timer),
@@ -228,26 +233,27 @@ class TestSkirtRowWeights:
         waist = int(np.flatnonzero(joints == model.skirt.root_joint)[0])
         leg = int(np.flatnonzero(joints != model.skirt.root_joint)[0])
         bound = model.skin.influence_joints[:, 0]
-        pelvis = int(np.flatnonzero((bound == 0) & ~model.covered)[0])  # above the waistband
-        shin = int(np.flatnonzero((bound == 2) & ~model.covered)[0])  # below the hem
-        hip = int(np.flatnonzero((bound == 0) & model.covered)[0])
-        upper_thigh = int(np.flatnonzero((bound == 1) & model.covered)[0])
+        pelvis = int(np.flatnonzero((bound == 0) & ~model.covered())[0])  # above the waistband
+        shin = int(np.flatnonzero((bound == 2) & ~model.covered())[0])  # below the hem
+        hip = int(np.flatnonzero((bound == 0) & model.covered())[0])
+        upper_thigh = int(np.flatnonzero((bound == 1) & model.covered())[0])
         idx = np.array([shin, pelvis, hip, upper_thigh, n + waist, n + leg])
-        w = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=0.2,
-                                                                 pelvis_rim_weight=3.0, covered_body_weight=0.4))
+        w = skirt_row_weights(model, posed, idx, TrackerSettings(skirt=SkirtSettings(
+            weight=0.7, waist_weight=0.2, pelvis_rim_weight=3.0, covered_body_weight=0.4)))
         np.testing.assert_array_equal(w, [1.0, 3.0, 0.4, 0.4, 0.2, 0.7])
-        same = skirt_row_weights(model, posed, idx, TrackerSettings(skirt_weight=0.7, skirt_waist_weight=None,
-                                                                    pelvis_rim_weight=1.0, covered_body_weight=None))
+        same = skirt_row_weights(model, posed, idx, TrackerSettings(skirt=SkirtSettings(
+            weight=0.7, waist_weight=None, pelvis_rim_weight=1.0, covered_body_weight=None)))
         np.testing.assert_array_equal(same, [1.0, 1.0, 1.0, 1.0, 0.7, 0.7])
 
     def test_body_rows_weight_only_the_pelvis(self):
         model = skirted(capsule_model())
         posed = model.pose(walk_poses(model, 1)[0])
-        settings = TrackerSettings(covered_body_weight=None)
+        settings = TrackerSettings(skirt=SkirtSettings(covered_body_weight=None))
         legs = np.flatnonzero(model.skin.influence_joints[:, 0] != 0)[:5]
         np.testing.assert_array_equal(skirt_row_weights(model, posed, legs, settings), np.ones(5))
         both = np.r_[legs, np.flatnonzero(model.skin.influence_joints[:, 0] == 0)[:2]]
-        w = skirt_row_weights(model, posed, both, replace(settings, pelvis_rim_weight=2.5))
+        w = skirt_row_weights(model, posed, both,
+                              replace(settings, skirt=replace(settings.skirt, pelvis_rim_weight=2.5)))
         np.testing.assert_array_equal(w, [1.0] * 5 + [2.5] * 2)
 
 
@@ -255,10 +261,10 @@ class TestCovered:
     def test_the_skirt_covers_hips_and_upper_thighs(self):
         model = skirted(capsule_model())  # waistband at 0.95 m, hem 0.5 m below it
         z = model.skin.rest_vertices[:, 2]
-        covered = model.covered
+        covered = model.covered()
         assert covered.any() and not covered[(z > 0.96) | (z < 0.44)].any()
         assert covered[(z < 0.9) & (z > 0.5)].all()  # the skirt draped on the rest pose hangs around them
-        assert not capsule_only(model).covered.any()
+        assert not capsule_only(model).covered().any()
 
     def test_outside_the_tube_is_not_covered(self):
         model = skirted(capsule_model())
@@ -290,7 +296,8 @@ class TestSearchPelvisTilt:
         timer = StageTimer()
         wrong = model.pose(model.chain.clamp(tilted(model.chain, truth, 12.0)))
         ious = silhouette_ious(model, cams, targets, wrong, timer)
-        settings = TrackerSettings(segment=False, tilt_search_deg=8.0, tilt_search_rounds=3)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   tilt=TiltSearchSettings(search_deg=8.0, rounds=3))
         best, best_ious, _ = search_pelvis_tilt(model, cams, targets, wrong, ious, None, settings, timer)
         assert silhouette_error(best_ious) < silhouette_error(ious)
         # tilts tried: 12 - 8 = 4 deg, then 4 - 4 = 0: back to the truth's pelvis

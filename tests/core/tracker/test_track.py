@@ -8,11 +8,15 @@ import numpy as np
 
 from drapecap.core.kinematics.twist import log_so3
 from drapecap.core.tracker.timing import StageTimer
-from drapecap.core.tracker.settings import TrackerSettings
+from drapecap.core.tracker.settings import (IcpSettings, SegmentationSettings, SkirtSettings, StartSearchSettings,
+                                            TiltSearchSettings, TrackerSettings)
 from drapecap.core.tracker.initialise import leg_grid, search_candidates, start_leg_configs
 from drapecap.core.tracker.track import track
 
 from .capsule_scene import backgrounds, capsule_model, high_fisheye_cameras, render, ring_cameras, walk_poses
+
+
+PLATE_DIFFERENCE = TrackerSettings(segmentation=SegmentationSettings(enabled=False))  # no level set: fast
 
 
 def dof_errors_deg(model, poses, truth, names):
@@ -56,7 +60,7 @@ def track_walk_from_rough_start(cams, n_frames: int, seed: int = 0):
     plates = backgrounds(cams)
     truth = walk_poses(model, n_frames)
     frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
-    results = list(track(model, cams, lambda f: frames[f], list(frames), TrackerSettings(segment=False),
+    results = list(track(model, cams, lambda f: frames[f], list(frames), PLATE_DIFFERENCE,
                          plates=plates, start_pose=rough_start(model, truth[0], seed=seed)))
     assert [r.frame for r in results] == list(frames)
     err = knee_errors_deg(model, [r.pose for r in results], truth)
@@ -100,7 +104,8 @@ class TestTrack:
             read.append(f)
             return render(model, cams, plates, truth[f - 1])
 
-        gen = track(model, cams, read_images, [1, 2, 3, 4], TrackerSettings(segment=False, icp_iterations=2),
+        settings = replace(PLATE_DIFFERENCE, icp=IcpSettings(iterations=2))
+        gen = track(model, cams, read_images, [1, 2, 3, 4], settings,
                     plates=plates, start_pose=truth[0])
         first = next(gen)
         gen.close()
@@ -122,14 +127,17 @@ class TestFirstFrameTiltSearch:
         track_frame = track_module.track_frame
 
         def recording(model, cameras, images, plates, frame, x, settings, *args, **kwargs):
-            seen.append((frame, settings.tilt_search_deg))
+            seen.append((frame, settings.tilt.search_deg))
             return track_frame(model, cameras, images, plates, frame, x, settings, *args, **kwargs)
 
         monkeypatch.setattr(track_module, "track_frame", recording)
-        base = TrackerSettings(segment=False, icp_iterations=2, first_icp_factor=1, tilt_search_deg=0.0)
+        base = TrackerSettings(segmentation=SegmentationSettings(enabled=False), icp=IcpSettings(iterations=2),
+                               start=StartSearchSettings(icp_factor=1),
+                               tilt=TiltSearchSettings(search_deg=0.0))
         for first, expected in ((8.0, 8.0), (None, 0.0)):
             seen.clear()
-            list(track(model, cams, lambda f: frames[f], list(frames), replace(base, first_tilt_search_deg=first),
+            settings = replace(base, tilt=replace(base.tilt, first_search_deg=first))
+            list(track(model, cams, lambda f: frames[f], list(frames), settings,
                        plates=plates, start_pose=truth[0]))
             assert seen == [(1, expected), (1, expected), (2, 0.0), (3, 0.0)]
 
@@ -160,11 +168,11 @@ class TestInitialPose:
     def test_standing_subject_found_without_a_start_pose(self):
         # standing, knees slightly bent
         model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
-        guess = first_guesses(model, cams, images, plates, TrackerSettings(segment=False))[0]
+        guess = first_guesses(model, cams, images, plates, PLATE_DIFFERENCE)[0]
         guess_err = np.rad2deg(np.linalg.norm(model.chain.local(x, guess)[:3]))
         print("initial guess: root rotation error", guess_err)
         # the first frame of a track without a start pose refines that guess
-        found = next(track(model, cams, lambda f: images, [1], TrackerSettings(segment=False), plates=plates)).pose
+        found = next(track(model, cams, lambda f: images, [1], PLATE_DIFFERENCE, plates=plates)).pose
         err = knee_errors_deg(model, [found], [x])
         yaw_err = np.rad2deg(np.linalg.norm(model.chain.local(x, found)[:3]))
         print("initial pose: knee error", err, "root rotation error", yaw_err)
@@ -177,7 +185,7 @@ class TestInitialPose:
         # chain lifts the thigh forward with negative values of its DoF)
         model, cams, plates, x, images = posed_scene({"thigh.R:0": np.deg2rad(-75.0), "shin.R:0": np.deg2rad(110.0),
                                                       "thigh.L:0": 0.0, "shin.L:0": 0.15})
-        found = next(track(model, cams, lambda f: images, [1], TrackerSettings(segment=False), plates=plates)).pose
+        found = next(track(model, cams, lambda f: images, [1], PLATE_DIFFERENCE, plates=plates)).pose
         knee = knee_errors_deg(model, [found], [x])
         hip = hip_flexion_errors_deg(model, [found], [x])
         print("lifted knee: knee errors", knee, "hip flexion errors", hip)
@@ -190,8 +198,9 @@ class TestInitialPose:
         # one tick per fit: every heading with each start leg configuration, the grid at the two best headings,
         # then the ``search_refined`` best coarse fits at full size (the 180-degree turn is not a tick)
         model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
-        settings = TrackerSettings(segment=False, headings=(0.0, 180.0), initial_hip_grid_deg=(0.0,),
-                                   initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=(), search_refined=2)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   start=StartSearchSettings(headings=(0.0, 180.0), hip_grid_deg=(0.0,),
+                                                             knee_grid_deg=(5.0,), raised_legs_deg=(), refined=2))
         search = search_candidates(model, cams, images, plates, settings, StageTimer())
         ticks = 0
         while True:
@@ -214,16 +223,18 @@ class TestInitialPose:
         fit = initialise_module.fit_to_targets
 
         def recording_fit(model, cameras, targets, x, prior, settings, timer):
-            seen.append(settings.pelvis_rim_weight)
+            seen.append(settings.skirt.pelvis_rim_weight)
             return fit(model, cameras, targets, x, prior, settings, timer)
 
         monkeypatch.setattr(initialise_module, "fit_to_targets", recording_fit)
-        base = TrackerSettings(segment=False, headings=(0.0,), initial_hip_grid_deg=(0.0,),
-                               initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=(), search_refined=1,
-                               pelvis_rim_weight=6.0)
+        base = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                               start=StartSearchSettings(headings=(0.0,), hip_grid_deg=(0.0,), knee_grid_deg=(5.0,),
+                                                         raised_legs_deg=(), refined=1),
+                               skirt=SkirtSettings(pelvis_rim_weight=6.0))
         for search_weight, expected in ((2.5, 2.5), (None, 6.0)):
             seen.clear()
-            first_guesses(model, cams, images, plates, replace(base, search_pelvis_rim_weight=search_weight))
+            settings = replace(base, start=replace(base.start, pelvis_rim_weight=search_weight))
+            first_guesses(model, cams, images, plates, settings)
             assert seen and set(seen) == {expected}
 
 
@@ -233,16 +244,16 @@ class TestLegGrid:
         lay = model.chain.layout
         x = model.chain.rest_pose()
         # this chain's hip flexion DoF runs from -126 to +34 deg: +70 is clamped to its limit
-        settings = TrackerSettings(initial_hip_grid_deg=(0.0, 20.0), initial_knee_grid_deg=(5.0,),
-                                   initial_raised_legs_deg=((70.0, 100.0),))
+        settings = TrackerSettings(start=StartSearchSettings(hip_grid_deg=(0.0, 20.0), knee_grid_deg=(5.0,),
+                                                             raised_legs_deg=((70.0, 100.0),)))
         starts = leg_grid(model.chain, x, settings)
         assert len(starts) == 2 * 2 + 4
         names = ["thigh.L:0", "shin.L:0", "thigh.R:0", "shin.R:0"]
         got = [np.round(np.rad2deg([s[lay.index(n)] for n in names]), 4).tolist() for s in starts[-4:]]
         assert got == [[34.3775, 100.0, 0.0, 5.0], [0.0, 5.0, 34.3775, 100.0],
                        [-70.0, 100.0, 0.0, 5.0], [0.0, 5.0, -70.0, 100.0]]
-        no_raised = leg_grid(model.chain, x, TrackerSettings(initial_hip_grid_deg=(0.0, 20.0),
-                                                              initial_knee_grid_deg=(5.0,), initial_raised_legs_deg=()))
+        no_raised = leg_grid(model.chain, x, TrackerSettings(start=StartSearchSettings(
+            hip_grid_deg=(0.0, 20.0), knee_grid_deg=(5.0,), raised_legs_deg=())))
         assert len(no_raised) == 4
 
 
@@ -257,8 +268,9 @@ class TestTrackCancel:
         frames = {k + 1: render(model, cams, plates, x, seed=k) for k, x in enumerate(truth)}
         # decide only after 4 frames: the first frames are pending
         # (the first frame's masks are confirmed by one later frame: frame 2 in both runs compared below)
-        settings = TrackerSettings(segment=False, icp_iterations=3, start_min_frames=4, start_max_frames=4,
-                                   samples=0, first_vote_frames=1)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   icp=IcpSettings(iterations=3, samples=0),
+                                   start=StartSearchSettings(min_frames=4, max_frames=4, vote_frames=1))
         gen = track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates, report_pending=True)
         seen = []
         while not seen or seen[-1].step < 2:
