@@ -7,11 +7,11 @@ tall: 1.84 m, long legs, a long wide skirt (16 x 40 mesh), CMU 131_03 (real moca
 skirt (12 x 56 mesh), Xia "strutting" (real mocap); both with four cameras on the paper's ring. heavy: 1.72 m,
 wide hips and thick thighs, a knee-length skirt (14 x 48 mesh), CMU 131_01 (real mocap), seen by the "high"
 layout (cameras 2.2-2.6 m up looking down, irregular azimuths, unequal lenses, about twice the ring's lens
-distortion). Added in session 17, two subjects bent forward (the truth's pelvis tilted 30 deg): mid, 1.66 m in an
+distortion). Two subjects bent forward (the truth's pelvis tilted 30 deg): mid, 1.66 m in an
 18 x 36 skirt, Xia "old" (95 frames) on the ring; slim, 1.76 m in a 14 x 44 skirt, Xia "angry" (a high-stepping stomp,
-70 frames) on the high layout and on the ring. Added in session 18: petite, 1.60 m, Xia "depressed" (95 frames:
+70 frames) on the high layout and on the ring. Petite, 1.60 m, Xia "depressed" (95 frames:
 bent forward 20-42 deg, knees to 88) on the high layout, in a midi skirt (0.60 m, the hem below the knees) and in a
-short one (0.42 m). Added in session 22, on the "low" layout (wide lenses at and below the hips, strong radial and
+short one (0.42 m). On the "low" layout (wide lenses at and below the hips, strong radial and
 some tangential distortion): broad, 1.80 m, narrow hips, a short skirt (0.44 m, 14 x 50 mesh), CMU 131_02 (real
 mocap); average, 1.65 m in a 0.56 m skirt (15 x 52 mesh), Xia "neutral" 16 (75 frames). 640x480, lens distortion.
 The BVH files are read from ../shared/data/mocap beside the checkout (not copied into the project).

@@ -2,7 +2,7 @@
 
 The tracker's linear algebra is on small matrices: a second OpenBLAS thread only spins. On the 60-frame
 walk (bench_tracker, 35 frames) it took 1 m 44 s of system time and 29 % more CPU for no gain in wall time
-(3.29 s per steady frame with it, 3.21 s without; docs/BENCHMARKS.md, session 7), and it halves what a
+(3.29 s per steady frame with it, 3.21 s without; docs/BENCHMARKS.md, "Speed per stage"), and it halves what a
 second job on a 2-core machine gets.
 """
 

@@ -43,23 +43,23 @@ class DrapeParams:
         reconstrain_give_up_after: from this many sweeps on (0 = never), the reconstraining stops once its
             worst edge, at its recent rate, would still exceed ``max_stretch`` by half again at the end of the
             budget (core.cloth.constraints.reconstrain). Where contacts hold the cloth too far apart (a ring
-            around both thighs in a deep knee bend) the 30 sweeps ended at stretch 4.0 and cost 21 of the
-            draping's 28 ms; given up from sweep 10 they stop at 11.7 on average (stretch 4.5, the draping
-            17 ms); drapings that meet the threshold are not affected (docs/BENCHMARKS.md, session 10).
+            around both thighs in a deep knee bend) the sweeps stop at about 12 instead of running the whole
+            budget (the draping 17 ms instead of 28); drapings that meet the threshold are not affected.
         reconstrain_momentum, reconstrain_momentum_above: not in the paper: while the worst free edge is longer
             than ``reconstrain_momentum_above`` times its rest length, each reconstraining sweep also moves the
             movable particles by this fraction of their previous sweep's motion (heavy-ball acceleration,
-            core.cloth.constraints.reconstrain; 0 = plain sweeps). On the benchmark's legs apart the sweeps meet
-            the threshold in 12 instead of 20, the raised leg ends at stretch 2.5 after 16 sweeps instead of 3.1
-            after 22 (with 30 sweeps at most before), and the deep knee bend's recorded drapings come 3 mm closer
-            to the physical skirt in fewer sweeps (docs/BENCHMARKS.md, session 12).
+            core.cloth.constraints.reconstrain; 0 = plain sweeps): fewer sweeps to the threshold, and with them
+            ``reconstrain_iterations`` 20 instead of 30.
+
+    The tracker drapes with ``TrackerSettings.cloth``; docs/BENCHMARKS.md, section "Tracker defaults", gives the
+    figure behind each tuned default (rows ``cloth.<field>``).
     """
 
     threshold: float = 0.01
     step_deg: float = 2.0
     iterations: int = 50
     max_stretch: float = 1.1
-    reconstrain_iterations: int = 20  # 30 until session 12 (see reconstrain_momentum)
+    reconstrain_iterations: int = 20  # see reconstrain_momentum
     reconstrain_target: float | None = None
     margin: float = 0.002
     lift_step_deg: float = 5.0
