@@ -7,8 +7,9 @@ import numpy as np
 from drapecap.core.camera import Camera, look_at
 from drapecap.core.kinematics.chain import KinematicChain
 from drapecap.core.kinematics.skinning import Skin
-from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.tracker.model import BodyModel
+
+from ..kinematics.synthetic_chain import lower_body
 
 
 def tube(a, b, r, rings=10, cols=16):

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.segmentation import foreground_masks
 from drapecap.core.tracker.frame import segment_all
 from drapecap.core.tracker.priors import prior_weights, tracking_prior
@@ -13,6 +12,7 @@ from drapecap.core.tracker.timing import StageTimer
 from drapecap.core.tracker.settings import (PriorSettings, SegmentationSettings,
                                             TrackerSettings)
 
+from ..kinematics.synthetic_chain import lower_body
 from .capsule_scene import backgrounds, capsule_model, render, ring_cameras
 from .test_pelvis_tilt import three_dof_ankles
 from .test_skirt_tracking import skirted

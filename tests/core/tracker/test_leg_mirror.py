@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from drapecap.core.kinematics.chain import Joint, KinematicChain
-from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.tracker.leg_mirror import leg_sides, mirrored_thigh, switched_sides, thigh_pitch
+
+from ..kinematics.synthetic_chain import lower_body
 
 
 def pose(chain: KinematicChain, root=(0.0,) * 6, **dofs: float) -> np.ndarray:

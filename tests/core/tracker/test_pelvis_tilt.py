@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from drapecap.core.kinematics.chain import KinematicChain
-from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.kinematics.twist import log_so3
 from drapecap.core.tracker.pelvis_tilt import ankle_dofs, hip_dofs, tilt_dofs, tilted
+
+from ..kinematics.synthetic_chain import lower_body
 
 
 @pytest.fixture

@@ -8,10 +8,11 @@ from scipy.spatial import cKDTree
 
 from drapecap.core.camera import Camera, look_at
 from drapecap.core.kinematics.skinning import Skin
-from drapecap.core.kinematics.synthetic import lower_body, segment_points
 from drapecap.core.pose.correspondences import LineCorrespondences
 from drapecap.core.pose.sampling import best_of_samples, perturbed_poses
 from drapecap.core.pose.solver import SolverOptions, solve_pose
+
+from ..kinematics.synthetic_chain import lower_body, segment_points
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""A small synthetic lower body (pelvis + legs) for tests, benchmarks and demos.
+"""A small synthetic lower body (pelvis + legs) for the tests (not part of the add-on).
 
 Blender conventions as the subject rig: +Z up, the subject faces -Y, ``.L`` on +X; metres.
 Joint names are the bones they move: ``pelvis`` (root), ``thigh.L`` (hip, 3 DoF about world
@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .chain import Joint, KinematicChain
+from drapecap.core.kinematics.chain import Joint, KinematicChain
 
 Segment = tuple[np.ndarray, np.ndarray, float]  # start (3,), end (3,), radius (m)
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from drapecap.core.kinematics.chain import Joint, KinematicChain, KinematicsError
-from drapecap.core.kinematics.synthetic import lower_body
 from drapecap.core.kinematics.twist import exp_se3, rotation_twist
+
+from .synthetic_chain import lower_body
 
 X, Y, Z = np.eye(3)
 

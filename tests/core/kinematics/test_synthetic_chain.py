@@ -1,10 +1,11 @@
-"""The synthetic lower body used by tests and benchmarks."""
+"""tests/core/kinematics/synthetic_chain.py: the synthetic lower body the tests use."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from drapecap.core.kinematics.synthetic import lower_body, segment_points
+from .synthetic_chain import lower_body, segment_points
+
 
 
 class TestLowerBody:

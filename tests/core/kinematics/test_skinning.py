@@ -8,7 +8,8 @@ import scipy.sparse
 
 from drapecap.core.kinematics.chain import KinematicsError
 from drapecap.core.kinematics.skinning import Skin, farthest_point_subset
-from drapecap.core.kinematics.synthetic import lower_body, segment_points
+
+from .synthetic_chain import lower_body, segment_points
 
 
 @pytest.fixture(scope="module")
