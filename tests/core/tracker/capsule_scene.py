@@ -5,9 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from drapecap.core.camera import Camera, look_at
+from drapecap.core.cloth import Wind, skirt_from_measures
 from drapecap.core.kinematics.chain import KinematicChain
 from drapecap.core.kinematics.skinning import Skin
+from drapecap.core.kinematics.twist import log_so3
 from drapecap.core.tracker.model import BodyModel
+from drapecap.core.tracker.skirt_model import ClothState, SkirtModel, pelvis_rest_frame
 
 from ..kinematics.synthetic_chain import lower_body
 
@@ -119,3 +122,63 @@ def walk_poses(model: BodyModel, frames: int, start_yaw_deg: float = 20.0) -> li
         x[lay.index("shin.R:0")] = 0.5 - 0.4 * np.sin(ph + 1.0)
         out.append(x)
     return out
+
+
+def skirted(model: BodyModel, length: float = 0.5) -> BodyModel:
+    """The capsule subject in a skirt from measures; the default length (0.5 m) hides the knees too."""
+    grid = skirt_from_measures(0.85, 1.6, length, rings=12, columns=32, waist_height=-0.05)
+    T = pelvis_rest_frame([0, 0, 1.0], [0, -1.0, 0], [0, 0, 1.0])
+    skirt = SkirtModel.build(model.skin, model.faces, grid, T)
+    return BodyModel(skin=model.skin, faces=model.faces, bone_of_joint=model.bone_of_joint, skirt=skirt)
+
+
+def render_skirted(model: BodyModel, cameras, plates, x, wind: Wind | None, seed=0) -> list[np.ndarray]:
+    """The legs and the skirt draped with ``wind`` filled flat over the plates, with pixel noise."""
+    rng = np.random.default_rng(seed)
+    posed = model.pose(x, ClothState(wind=wind))
+    images = []
+    for cam, plate in zip(cameras, plates):
+        img = plate.astype(float).copy()
+        img[model.renderer.render(posed.vertices, cam).mask] = [70, 90, 160]
+        img += rng.normal(0, 3.0, img.shape)
+        images.append(np.clip(img, 0, 255).astype(np.uint8))
+    return images
+
+
+def capsule_only(model: BodyModel) -> BodyModel:
+    """The same body without the skirt (the cloth model off)."""
+    return BodyModel(skin=model.skin, faces=model.faces, bone_of_joint=model.bone_of_joint)
+
+
+def dof_errors_deg(model, poses, truth, names):
+    """(frames, len(names)) absolute errors of the named DoFs, degrees."""
+    idx = [model.chain.layout.index(n) for n in names]
+    return np.array([np.rad2deg(np.abs(p[idx] - t[idx])) for p, t in zip(poses, truth)])
+
+
+def knee_errors_deg(model, poses, truth):
+    return dof_errors_deg(model, poses, truth, ("shin.L:0", "shin.R:0"))
+
+
+def hip_flexion_errors_deg(model, poses, truth):
+    return dof_errors_deg(model, poses, truth, ("thigh.L:0", "thigh.R:0"))
+
+
+def thigh_world_errors_deg(model, poses, truth):
+    """(frames, 2) angle of the rotation between each thigh's tracked and true world orientation, degrees: the
+    thighs' pose whatever the pelvis' tilt (which a hip's flexion is measured from)."""
+    idx = [model.chain.joint_index(n) for n in ("thigh.L", "thigh.R")]
+
+    def world(xs):
+        return np.array([model.chain.forward(x).joint_transforms[idx, :3, :3] for x in xs])
+
+    rel = np.einsum("fkji,fkjl->fkil", world(poses), world(truth))  # R_p^T R_t per frame and thigh
+    return np.rad2deg(np.linalg.norm(log_so3(rel), axis=-1))
+
+
+def rough_start(model, x, seed=0):
+    """The truth moved by ~5 cm, ~5 deg at the root and ~10 deg at every joint: a user's rough posing."""
+    rng = np.random.default_rng(seed)
+    delta = np.concatenate([rng.normal(0, np.deg2rad(5), 3), rng.normal(0, 0.05, 3),
+                            rng.normal(0, np.deg2rad(10), model.chain.n_dofs)])
+    return model.chain.clamp(model.chain.retract(x, delta))

@@ -8,10 +8,14 @@ import numpy as np
 import pytest
 
 from drapecap.core.kinematics.chain import KinematicChain
+from drapecap.core.kinematics.skinning import Skin
 from drapecap.core.kinematics.twist import log_so3
 from drapecap.core.tracker.pelvis_tilt import ankle_dofs, hip_dofs, tilt_dofs, tilted
+from drapecap.core.tracker.settings import SegmentationSettings, TiltSearchSettings, TrackerSettings
+from drapecap.core.tracker.timing import StageTimer
 
 from ..kinematics.synthetic_chain import lower_body
+from .capsule_scene import backgrounds, capsule_model, render_skirted, ring_cameras, skirted, tube, walk_poses
 
 
 @pytest.fixture
@@ -112,11 +116,9 @@ class TestUprightPriorInTheSolver:
     """Legs seen, pelvis hidden: the tilt is unobservable; the TiltPrior decides it, nothing else moves."""
 
     def solve(self, weight: float) -> tuple[float, float]:
-        from drapecap.core.kinematics.skinning import Skin
         from drapecap.core.pose.correspondences import LineCorrespondences
         from drapecap.core.pose.solver import SolverOptions, TemporalPrior, TiltPrior, root_tilt, solve_pose
 
-        from .capsule_scene import ring_cameras, tube
 
         chain, segments = lower_body()
         parts = [(tube(a, b, r)[0], chain.joint_index(n)) for n, (a, b, r) in segments.items()
@@ -150,3 +152,28 @@ class TestUprightPriorInTheSolver:
         tilt_error, legs_moved = self.solve(1e4)
         assert abs(tilt_error) < 0.1
         assert legs_moved < 1e-4
+
+
+class TestSearchPelvisTilt:
+    def test_a_wrong_tilt_is_turned_back(self):
+        from drapecap.core.correspondence import target_from_mask
+        from drapecap.core.segmentation import foreground_mask
+        from drapecap.core.correspondence import silhouette_error
+        from drapecap.core.tracker.fit import silhouette_ious
+        from drapecap.core.tracker.pelvis_tilt import search_pelvis_tilt, tilted
+
+        model = skirted(capsule_model(), length=0.35)
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 1)[0]
+        images = render_skirted(model, cams, plates, truth, None)
+        targets = [target_from_mask(foreground_mask(im, pl)) for im, pl in zip(images, plates)]
+        timer = StageTimer()
+        wrong = model.pose(model.chain.clamp(tilted(model.chain, truth, 12.0)))
+        ious = silhouette_ious(model, cams, targets, wrong, timer)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   tilt=TiltSearchSettings(search_deg=8.0, rounds=3))
+        best, best_ious, _ = search_pelvis_tilt(model, cams, targets, wrong, ious, None, settings, timer)
+        assert silhouette_error(best_ious) < silhouette_error(ious)
+        # tilts tried: 12 - 8 = 4 deg, then 4 - 4 = 0: back to the truth's pelvis
+        assert np.abs(best.x[:3] - truth[:3]).max() < np.abs(wrong.x[:3] - truth[:3]).max() / 2

@@ -1,4 +1,5 @@
-"""core/tracker: the whole silhouette tracker on a small synthetic capsule take (no Blender)."""
+"""core/tracker/track.py: the whole silhouette tracker on small synthetic capsule takes (no Blender), with
+and without the skirt."""
 
 from __future__ import annotations
 
@@ -6,51 +7,17 @@ from dataclasses import replace
 
 import numpy as np
 
-from drapecap.core.kinematics.twist import log_so3
-from drapecap.core.tracker.timing import StageTimer
 from drapecap.core.tracker.settings import (IcpSettings, SegmentationSettings, SkirtSettings, StartSearchSettings,
                                             TiltSearchSettings, TrackerSettings)
-from drapecap.core.tracker.initialise import leg_grid, search_candidates, start_leg_configs
 from drapecap.core.tracker.track import track
+from drapecap.core.tracker.wind_search import wind_from, wind_heading
 
-from .capsule_scene import backgrounds, capsule_model, high_fisheye_cameras, render, ring_cameras, walk_poses
+from .capsule_scene import (backgrounds, capsule_model, capsule_only, high_fisheye_cameras, hip_flexion_errors_deg,
+                            knee_errors_deg, render, render_skirted, ring_cameras, rough_start, skirted,
+                            thigh_world_errors_deg, walk_poses)
 
 
 PLATE_DIFFERENCE = TrackerSettings(segmentation=SegmentationSettings(enabled=False))  # no level set: fast
-
-
-def dof_errors_deg(model, poses, truth, names):
-    """(frames, len(names)) absolute errors of the named DoFs, degrees."""
-    idx = [model.chain.layout.index(n) for n in names]
-    return np.array([np.rad2deg(np.abs(p[idx] - t[idx])) for p, t in zip(poses, truth)])
-
-
-def knee_errors_deg(model, poses, truth):
-    return dof_errors_deg(model, poses, truth, ("shin.L:0", "shin.R:0"))
-
-
-def hip_flexion_errors_deg(model, poses, truth):
-    return dof_errors_deg(model, poses, truth, ("thigh.L:0", "thigh.R:0"))
-
-
-def thigh_world_errors_deg(model, poses, truth):
-    """(frames, 2) angle of the rotation between each thigh's tracked and true world orientation, degrees: the
-    thighs' pose whatever the pelvis' tilt (which a hip's flexion is measured from)."""
-    idx = [model.chain.joint_index(n) for n in ("thigh.L", "thigh.R")]
-
-    def world(xs):
-        return np.array([model.chain.forward(x).joint_transforms[idx, :3, :3] for x in xs])
-
-    rel = np.einsum("fkji,fkjl->fkil", world(poses), world(truth))  # R_p^T R_t per frame and thigh
-    return np.rad2deg(np.linalg.norm(log_so3(rel), axis=-1))
-
-
-def rough_start(model, x, seed=0):
-    """The truth moved by ~5 cm, ~5 deg at the root and ~10 deg at every joint: a user's rough posing."""
-    rng = np.random.default_rng(seed)
-    delta = np.concatenate([rng.normal(0, np.deg2rad(5), 3), rng.normal(0, 0.05, 3),
-                            rng.normal(0, np.deg2rad(10), model.chain.n_dofs)])
-    return model.chain.clamp(model.chain.retract(x, delta))
 
 
 def track_walk_from_rough_start(cams, n_frames: int, seed: int = 0):
@@ -142,121 +109,6 @@ class TestFirstFrameTiltSearch:
             assert seen == [(1, expected), (1, expected), (2, 0.0), (3, 0.0)]
 
 
-def posed_scene(dofs: dict[str, float]):
-    """The capsule subject in the first walk pose with the named DoFs set (radians), seen by the ring of
-    cameras: model, cameras, plates, pose and its images."""
-    model = capsule_model()
-    cams = ring_cameras()
-    plates = backgrounds(cams)
-    x = walk_poses(model, 1, start_yaw_deg=-70.0)[0]
-    for name, value in dofs.items():
-        x[model.chain.layout.index(name)] = value
-    return model, cams, plates, x, render(model, cams, plates, x)
-
-
-def first_guesses(model, cams, images, plates, settings):
-    """The first frame's search run to its end: its pose guesses, the better first."""
-    search = search_candidates(model, cams, images, plates, settings, StageTimer())
-    while True:
-        try:
-            next(search)
-        except StopIteration as done:
-            return done.value
-
-
-class TestInitialPose:
-    def test_standing_subject_found_without_a_start_pose(self):
-        # standing, knees slightly bent
-        model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
-        guess = first_guesses(model, cams, images, plates, PLATE_DIFFERENCE)[0]
-        guess_err = np.rad2deg(np.linalg.norm(model.chain.local(x, guess)[:3]))
-        print("initial guess: root rotation error", guess_err)
-        # the first frame of a track without a start pose refines that guess
-        found = next(track(model, cams, lambda f: images, [1], PLATE_DIFFERENCE, plates=plates)).pose
-        err = knee_errors_deg(model, [found], [x])
-        yaw_err = np.rad2deg(np.linalg.norm(model.chain.local(x, found)[:3]))
-        print("initial pose: knee error", err, "root rotation error", yaw_err)
-        # Capsule legs show their heading only through the small feet: measured 1.7 deg here (6.6 while the
-        # search's refinements ran 10 ICP rounds instead of the first frame's 30).
-        assert yaw_err < 10.0 and err.max() < 2.0
-
-    def test_subject_with_a_knee_lifted_high_found_without_a_start_pose(self):
-        # a take may start with a leg far past the hip / knee grid: a lifted knee (hip 75, knee 110 deg; this
-        # chain lifts the thigh forward with negative values of its DoF)
-        model, cams, plates, x, images = posed_scene({"thigh.R:0": np.deg2rad(-75.0), "shin.R:0": np.deg2rad(110.0),
-                                                      "thigh.L:0": 0.0, "shin.L:0": 0.15})
-        found = next(track(model, cams, lambda f: images, [1], PLATE_DIFFERENCE, plates=plates)).pose
-        knee = knee_errors_deg(model, [found], [x])
-        hip = hip_flexion_errors_deg(model, [found], [x])
-        print("lifted knee: knee errors", knee, "hip flexion errors", hip)
-        # measured: knees 0.6 / 0.3, hips 5.7 / 5.5 (the capsule pelvis pitched; 5.1 / 4.8 while the refinements ran
-        # 10 ICP rounds); without the raised-leg starts the search ended with the hips 26 / 48 deg off and the root
-        # turned by 31 deg
-        assert knee.max() < 3.0 and hip.max() < 8.0
-
-    def test_search_refines_the_set_number_of_its_coarse_fits(self):
-        # one tick per fit: every heading with each start leg configuration, the grid at the two best headings,
-        # then the ``search_refined`` best coarse fits at full size (the 180-degree turn is not a tick)
-        model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
-        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
-                                   start=StartSearchSettings(headings=(0.0, 180.0), hip_grid_deg=(0.0,),
-                                                             knee_grid_deg=(5.0,), raised_legs_deg=(), refined=2))
-        search = search_candidates(model, cams, images, plates, settings, StageTimer())
-        ticks = 0
-        while True:
-            try:
-                next(search)
-            except StopIteration as done:
-                guesses = done.value
-                break
-            ticks += 1
-        assert ticks == 2 * len(start_leg_configs(0.0)) + 2 * len(leg_grid(model.chain, x, settings)) + 2
-        assert len(guesses) == 2
-
-    def test_search_fits_at_its_own_pelvis_weight(self, monkeypatch):
-        # the first frame's search weights the pelvis' rim by ``search_pelvis_rim_weight`` (None: by
-        # ``pelvis_rim_weight``, as the fits after it do)
-        import drapecap.core.tracker.initialise as initialise_module
-
-        model, cams, plates, x, images = posed_scene({"shin.L:0": 0.15, "shin.R:0": 0.15})
-        seen = []
-        fit = initialise_module.fit_to_targets
-
-        def recording_fit(model, cameras, targets, x, prior, settings, timer):
-            seen.append(settings.skirt.pelvis_rim_weight)
-            return fit(model, cameras, targets, x, prior, settings, timer)
-
-        monkeypatch.setattr(initialise_module, "fit_to_targets", recording_fit)
-        base = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
-                               start=StartSearchSettings(headings=(0.0,), hip_grid_deg=(0.0,), knee_grid_deg=(5.0,),
-                                                         raised_legs_deg=(), refined=1),
-                               skirt=SkirtSettings(pelvis_rim_weight=6.0))
-        for search_weight, expected in ((2.5, 2.5), (None, 6.0)):
-            seen.clear()
-            settings = replace(base, start=replace(base.start, pelvis_rim_weight=search_weight))
-            first_guesses(model, cams, images, plates, settings)
-            assert seen and set(seen) == {expected}
-
-
-class TestLegGrid:
-    def test_grid_then_each_raised_leg_on_either_side(self):
-        model = capsule_model()
-        lay = model.chain.layout
-        x = model.chain.rest_pose()
-        # this chain's hip flexion DoF runs from -126 to +34 deg: +70 is clamped to its limit
-        settings = TrackerSettings(start=StartSearchSettings(hip_grid_deg=(0.0, 20.0), knee_grid_deg=(5.0,),
-                                                             raised_legs_deg=((70.0, 100.0),)))
-        starts = leg_grid(model.chain, x, settings)
-        assert len(starts) == 2 * 2 + 4
-        names = ["thigh.L:0", "shin.L:0", "thigh.R:0", "shin.R:0"]
-        got = [np.round(np.rad2deg([s[lay.index(n)] for n in names]), 4).tolist() for s in starts[-4:]]
-        assert got == [[34.3775, 100.0, 0.0, 5.0], [0.0, 5.0, 34.3775, 100.0],
-                       [-70.0, 100.0, 0.0, 5.0], [0.0, 5.0, -70.0, 100.0]]
-        no_raised = leg_grid(model.chain, x, TrackerSettings(start=StartSearchSettings(
-            hip_grid_deg=(0.0, 20.0), knee_grid_deg=(5.0,), raised_legs_deg=())))
-        assert len(no_raised) == 4
-
-
 class TestTrackCancel:
     def test_cancel_while_starts_undecided_yields_the_best_so_far(self):
         from drapecap.core.jobs import CancelRequested, Pending
@@ -285,3 +137,96 @@ class TestTrackCancel:
         ended = list(track(model, cams, lambda f: frames[f], [1, 2], settings, plates=plates))
         for a, b in zip(flushed, ended):
             np.testing.assert_array_equal(a.pose, b.pose)
+
+
+class TestTrackWithSkirt:
+    def test_cloth_model_tracks_a_skirted_walk(self):
+        # A skirt to just above the knees: the capsule subject has no torso, so with its knees hidden too the
+        # hips are not determined (measured with the 0.5 m skirt: hip flexion 30-50 deg off in 4 frames even from
+        # the true start, with or without the hip-rotation prior; knee errors 2-28 deg depending on the start).
+        model = skirted(capsule_model(), length=0.35)
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 4)
+        wind = wind_from(20.0, 12.0)
+        frames = {k + 1: render_skirted(model, cams, plates, x, wind, seed=k) for k, x in enumerate(truth)}
+        # The footage here is rendered from the kinematic draping itself, so its free waist cloth is exact and
+        # carries full weight (the default's 0.2 is for physical cloth, which swings where the draping does not;
+        # measured on the 0.5 m skirt: knee 13.3 deg with 0.2, 5.1 with 0.5, 1.9 with full weight).
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False), icp=IcpSettings(iterations=6),
+                                   skirt=SkirtSettings(waist_weight=None))
+        start = rough_start(model, truth[0])
+        results = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
+                             start_pose=start))
+        err = knee_errors_deg(model, [r.pose for r in results], truth)
+        hip_err = hip_flexion_errors_deg(model, [r.pose for r in results], truth)
+        thigh_err = thigh_world_errors_deg(model, [r.pose for r in results], truth)
+        iou = np.array([r.iou for r in results])
+        bare = list(track(capsule_only(model), cams, lambda f: frames[f], list(frames), settings, plates=plates,
+                          start_pose=start))
+        bare_err = knee_errors_deg(model, [r.pose for r in bare], truth)
+        bare_thigh_err = thigh_world_errors_deg(model, [r.pose for r in bare], truth)
+        bare_iou = np.array([r.iou for r in bare])
+        print("cloth model: knee errors (deg)", np.round(err, 2).tolist(), "thighs", np.round(thigh_err, 1).tolist(),
+              "hip flexion", np.round(hip_err, 1).tolist(), "IoU", iou.mean().round(3),
+              "| without: ", np.round(bare_err, 2).tolist(), "thighs", np.round(bare_thigh_err, 1).tolist(),
+              "IoU", bare_iou.mean().round(3),
+              "| winds", [(round(wind_heading(r.skirt.wind)), r.skirt.wind.force_deg) if r.skirt.wind else None
+                          for r in results])
+        assert all(r.skirt is not None for r in results)
+        # The thighs are scored in world space: the capsule has no torso, so the pelvis' tilt - and a hip's
+        # flexion, measured from it - is seen only through the skirt's waist and is not determined (measured
+        # over rough starts 0-3 and 6 or 10 rounds, covered-body weight 0 or 0.5: hip flexion 0.9-27 deg off on
+        # average while the thighs' world orientation is 0.9-2.3 deg off, one start 6.8). Measured here: knee
+        # 1.00 deg, thighs 1.6 deg mean with the cloth model; without it the knees (in view) are as good but the
+        # thighs are dragged out to the skirt's outline (13 deg, up to 33).
+        assert err.mean() < 5.0
+        assert thigh_err.mean() < 3.0
+        assert bare_thigh_err.mean() > 3 * thigh_err.mean()
+        assert iou.mean() > bare_iou.mean() + 0.03
+        assert all(r.timings.get("drape", 0) > 0 for r in results)
+
+
+class TestMirroredThighStarts:
+    def test_a_start_with_a_thigh_on_the_wrong_side_is_mirrored(self, monkeypatch):
+        """The first frame's search found the pose but for the left thigh, forward where the truth's is behind (a
+        skirt hiding the knees fits both); each found start's fit with a thigh mirrored is one more start."""
+        import drapecap.core.tracker.track as track_module
+        from drapecap.core.jobs import Pending
+        from drapecap.core.tracker.leg_mirror import mirrored_thigh
+
+        model = skirted(capsule_model(), length=0.42)
+        cams = ring_cameras()
+        plates = backgrounds(cams)
+        truth = walk_poses(model, 9)[6:]  # left thigh 23 deg behind, right 23 forward at the first
+        frames = {k + 1: render_skirted(model, cams, plates, x, wind_from(20.0, 12.0), seed=k)
+                  for k, x in enumerate(truth)}
+        start = mirrored_thigh(model.chain, truth[0], "L")
+
+        def search(*args, **kwargs):
+            yield
+            return [start]
+
+        monkeypatch.setattr(track_module, "search_candidates", search)
+        settings = TrackerSettings(segmentation=SegmentationSettings(enabled=False),
+                                   icp=IcpSettings(iterations=6, samples=0),
+                                   skirt=SkirtSettings(waist_weight=None),
+                                   start=StartSearchSettings(consistent_masks=False))
+        out = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates,
+                         report_pending=True))
+        automatic = [r for r in out if not isinstance(r, Pending)]
+        notes = [p.note for p in out if isinstance(p, Pending) and "fitted" in p.note]
+        given = list(track(model, cams, lambda f: frames[f], list(frames), settings, plates=plates, start_pose=start))
+        err = thigh_world_errors_deg(model, [r.pose for r in automatic], truth)
+        given_err = thigh_world_errors_deg(model, [r.pose for r in given], truth)
+        print("thigh errors (deg) with the mirrored starts", err.round(1).tolist(), "from the start pose alone",
+              given_err.round(1).tolist())
+        assert notes == ["fitted start pose 1 of 1", "fitted start pose 1 of 2", "fitted start pose 2 of 2"]
+        # the mirrored left thigh, measured 0.4-0.9 deg (0.4-1.3 at pelvis_rim_weight 3, 0.6-2.3 at 1 and 4); a start
+        # pose is the user's and is not mirrored: the left thigh 43-51 deg off
+        assert err[:, 0].max() < 4.0
+        assert given_err[:, 0].min() > 20.0
+        # the right thigh, the same in every start and under the skirt, is poorly set in this scene whether or not
+        # the mirrored starts run: 2.2-7.5 deg with them, 4.8-7.4 from the start pose alone (2.8-5.7 with them at
+        # pelvis_rim_weight 3, 2.2-8.6 at 6 with 10 ICP rounds)
+        assert err[:, 1].max() < 10.0
