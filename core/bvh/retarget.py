@@ -27,9 +27,6 @@ JOINT_CANDIDATES: dict[str, tuple[str, ...]] = {
     "shin.R": ("RightLeg", "RightKnee", "RightShin", "rShin", "R_Knee", "RKnee"),
     "foot.R": ("RightFoot", "RightAnkle", "rFoot", "R_Ankle", "RAnkle"),
 }
-UNIT_CANDIDATES: dict[str, float] = {"m": 1.0, "cm": 0.01, "inch": 0.0254, "cmu (0.45 in)": 0.0254 / 0.45,
-                                     "mm": 0.001}
-TYPICAL_LEG_M = 0.85  # hip joint to ankle of an adult, metres
 
 # Blender axes of the subject: left, up, forward.
 _SUBJECT_LEFT, _SUBJECT_UP, _SUBJECT_FORWARD = np.eye(3)[0], np.eye(3)[2], -np.eye(3)[1]
@@ -92,12 +89,6 @@ def _is_ancestor(bvh: Bvh, a: int, b: int) -> bool:
     return False
 
 
-def guess_unit(leg_length: float) -> tuple[str, float]:
-    """(name, metres per unit) of the unit that makes a rest leg closest to an adult's (~0.85 m)."""
-    name = min(UNIT_CANDIDATES, key=lambda k: abs(np.log(leg_length * UNIT_CANDIDATES[k] / TYPICAL_LEG_M)))
-    return name, UNIT_CANDIDATES[name]
-
-
 def _frame(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """(F, 3) rough X and (F, 3) Y -> (F, 3, 3) rotations with columns X (orthogonalised), Y, X x Y."""
     y = y / np.linalg.norm(y, axis=1, keepdims=True)
@@ -143,13 +134,3 @@ def retarget_legs(bvh: Bvh, leg_length_m: float, fps: float | None = None,
     if fps is not None or n_frames is not None:
         motion = motion.resample(fps or bvh.fps, n_frames)
     return motion
-
-
-def ground_motion(motion: Motion, lengths: dict[str, float], hip_half_width: float,
-                  ankle_height_m: float) -> Motion:
-    """Shift the motion vertically so the lowest ankle over the take is at ``ankle_height_m``."""
-    joints = motion.joint_positions(lengths, hip_half_width)
-    low = min(joints["ankle.L"][:, 2].min(), joints["ankle.R"][:, 2].min())
-    pos = motion.pelvis_position.copy()
-    pos[:, 2] += ankle_height_m - low
-    return Motion(fps=motion.fps, pelvis_position=pos, world=dict(motion.world))

@@ -169,33 +169,3 @@ class Skin:
             cols = np.cross(fk.axis_dirs[None], Y - S[..., None] * fk.axis_points[None])  # (M, D, 3)
             Jac[:, :, 6:] = np.swapaxes(cols, 1, 2)
         return X, Jac
-
-
-def farthest_point_subset(points: ArrayLike, count: int, start: int = 0) -> np.ndarray:
-    """Indices of ``count`` points spread evenly by farthest-point sampling.
-
-    Greedy: each new point is the one farthest from those already chosen, so the chosen set
-    covers the surface uniformly whatever the mesh density (every input point lies within the
-    final covering radius of a chosen one).  Deterministic given ``start``.
-
-    Args:
-        points: (N, 3) positions, metres.
-        count: number of points to keep (clipped to N).
-        start: index of the first chosen point.
-    Returns:
-        (count,) int indices, in selection order.
-    """
-    P = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    N = len(P)
-    if count <= 0 or N == 0:
-        return np.zeros(0, dtype=int)
-    if not 0 <= start < N:
-        raise KinematicsError(f"farthest_point_subset: start {start} outside 0..{N - 1}")
-    count = min(int(count), N)
-    chosen = np.empty(count, dtype=int)
-    chosen[0] = start
-    d2 = np.sum((P - P[start]) ** 2, axis=1)
-    for i in range(1, count):
-        chosen[i] = int(np.argmax(d2))
-        d2 = np.minimum(d2, np.sum((P - P[chosen[i]]) ** 2, axis=1))
-    return chosen

@@ -96,8 +96,3 @@ class SilhouetteRenderer:
         if self.cull_backfaces:
             drawn = kept & (front if double is None else front | double)
         return v, uv, depth, kept, front, fill_triangles(uv, faces[drawn], camera.size)
-
-
-def render_silhouette(vertices: np.ndarray, faces: np.ndarray, camera: Camera, **kwargs) -> ModelSilhouette:
-    """One-off ``SilhouetteRenderer(faces, len(vertices), **kwargs).render(vertices, camera)``."""
-    return SilhouetteRenderer(faces, len(vertices), **kwargs).render(vertices, camera)

@@ -7,9 +7,7 @@ import pytest
 from scipy.signal import find_peaks
 
 from drapecap.core.angles import body_angles
-from drapecap.core.bvh import BvhError, find_legs, ground_motion, guess_unit, read_bvh, retarget_legs
-
-LENGTHS = {"thigh.L": 0.42, "thigh.R": 0.42, "shin.L": 0.41, "shin.R": 0.41, "foot.L": 0.15, "foot.R": 0.15}
+from drapecap.core.bvh import BvhError, find_legs, read_bvh, retarget_legs
 
 
 def world4(motion) -> dict[str, np.ndarray]:
@@ -45,14 +43,6 @@ class TestFindLegs:
                      "OFFSET 1 0 0\n}\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.01\n0 0 0 0 0 0\n")
         with pytest.raises(BvhError, match=r"arm.bvh: BVH has no usable legs.*thigh.L \(tried LeftUpLeg"):
             find_legs(read_bvh(p))
-
-
-class TestGuessUnit:
-    def test_units(self, xia_walk):
-        assert guess_unit(find_legs(xia_walk).leg_length)[0] == "cmu (0.45 in)"
-        assert guess_unit(85.0) == ("cm", 0.01)
-        assert guess_unit(0.8) == ("m", 1.0)
-        assert guess_unit(33.0)[0] == "inch"
 
 
 class TestRetargetLegs:
@@ -101,10 +91,3 @@ class TestRetargetLegs:
         a = body_angles(world4(retarget_legs(xia_walk, 0.83, fps=60.0)))
         hip = a["hip_flexion_L"]
         assert -25.0 < hip.min() < 0.0 and 20.0 < hip.max() < 50.0
-
-
-class TestGroundMotion:
-    def test_lowest_ankle_at_height(self, xia_walk):
-        m = ground_motion(retarget_legs(xia_walk, 0.83, fps=60.0), LENGTHS, 0.09, 0.08)
-        j = m.joint_positions(LENGTHS, 0.09)
-        assert min(j["ankle.L"][:, 2].min(), j["ankle.R"][:, 2].min()) == pytest.approx(0.08, abs=1e-12)

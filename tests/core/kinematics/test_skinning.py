@@ -7,7 +7,7 @@ import pytest
 import scipy.sparse
 
 from drapecap.core.kinematics.chain import KinematicsError
-from drapecap.core.kinematics.skinning import Skin, farthest_point_subset
+from drapecap.core.kinematics.skinning import Skin
 
 from .synthetic_chain import lower_body, segment_points
 
@@ -167,31 +167,3 @@ class TestJacobian:
         others = [k for k in range(6, chain.layout.size) if k not in moved]
         np.testing.assert_array_equal(J[0][:, others], 0.0)
         assert np.all(np.linalg.norm(J[0][:, moved], axis=0) > 0)
-
-
-class TestFarthestPointSubset:
-    def test_pinned_on_a_line(self):
-        pts = np.c_[np.arange(11.0), np.zeros(11), np.zeros(11)]
-        np.testing.assert_array_equal(farthest_point_subset(pts, 4), [0, 10, 5, 2])
-
-    def test_covers_nonuniform_cloud_better_than_random(self):
-        rng = np.random.default_rng(0)
-        dense = rng.uniform(0, 0.1, size=(2000, 3))  # 2000 points in a small cube
-        sparse = rng.uniform(0, 1.0, size=(200, 3))
-        pts = np.concatenate([dense, sparse])
-        idx = farthest_point_subset(pts, 100)
-        assert len(set(idx.tolist())) == 100
-
-        def covering_radius(sel):
-            d = np.linalg.norm(pts[:, None] - pts[sel][None], axis=2).min(axis=1)
-            return d.max()
-
-        rnd = rng.choice(len(pts), 100, replace=False)
-        assert covering_radius(idx) < 0.5 * covering_radius(rnd)
-        assert np.mean(idx < 2000) < 0.3  # not dominated by the dense cluster
-
-    def test_count_clipped_and_start_checked(self):
-        pts = np.zeros((3, 3))
-        assert len(farthest_point_subset(pts, 10)) == 3
-        with pytest.raises(KinematicsError, match="start 5"):
-            farthest_point_subset(pts, 2, start=5)

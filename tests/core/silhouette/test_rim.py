@@ -44,7 +44,7 @@ class TestSelectRim:
 
 class TestOpenTubeRim:
     def test_hem_and_side_generators(self, make_axis_camera):
-        from drapecap.core.silhouette.silhouette_renderer import render_silhouette
+        from drapecap.core.silhouette.silhouette_renderer import SilhouetteRenderer
         n, rings = 64, 13
         t = np.linspace(0, 2 * np.pi, n, endpoint=False)
         y = np.linspace(-0.3, 0.3, rings)
@@ -55,7 +55,7 @@ class TestOpenTubeRim:
                 a, b = r * n + i, r * n + (i + 1) % n
                 c, d = a + n, b + n
                 f += [(a, c, b), (b, c, d)]
-        s = render_silhouette(v, np.array(f), make_axis_camera(4.0))
+        s = SilhouetteRenderer(np.array(f), len(v)).render(v, make_axis_camera(4.0))
         ring = s.rim.vertex_ids // n
         assert {0, rings - 1} <= set(ring.tolist())                     # hem vertices on the outline
         sides = s.rim.vertex_ids[(ring > 0) & (ring < rings - 1)] % n

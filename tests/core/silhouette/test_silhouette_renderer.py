@@ -5,7 +5,7 @@ import time
 import numpy as np
 import pytest
 
-from drapecap.core.silhouette.silhouette_renderer import SilhouetteRenderer, render_silhouette
+from drapecap.core.silhouette.silhouette_renderer import SilhouetteRenderer
 
 CENTRE = np.array([319.5, 239.5])
 
@@ -24,7 +24,7 @@ class TestSilhouetteRenderer:
 
     def test_cube_area_matches_analytic(self, make_cube, make_axis_camera):
         v, f = make_cube(1.0)
-        s = render_silhouette(v, f, make_axis_camera(4.0))
+        s = SilhouetteRenderer(f, len(v)).render(v, make_axis_camera(4.0))
         side = 800.0 / 3.5                      # front face at depth 3.5 m
         assert s.mask.sum() == pytest.approx(side * side, rel=0.01)
 
@@ -124,7 +124,7 @@ class TestRenderSilhouette:
         v, f = sphere_mesh
         centre = np.array([0.9, -0.5, 0.5])
         cam = make_axis_camera(4.0, dist)
-        s = render_silhouette(v + centre, f, cam)
+        s = SilhouetteRenderer(f, len(v)).render(v + centre, cam)
         outline = tangent_circle_outline(centre, 0.5, cam)
         assert s.mask.sum() == pytest.approx(shoelace(outline), rel=0.01)
         # rim points lie on the exact outline: distance to the densely sampled outline curve
