@@ -7,10 +7,10 @@ from .frame import BodyFrame, body_frame
 from .names import NameParts, parse_bone_name
 from .pose_bones import bone_locals, pose_from_bone_matrices, posed_matrices, written_bones
 from .roles import ROLES, find_roles
-from .skin import SkinnedMesh, bones_outside_pelvis, joint_weights, subject_skin, unweighted_vertices
+from .skin import SkinnedMesh, joint_weights, subject_skin
 from .subject_chain import DOF_NAMES, LIMITS_DEG, SubjectChain, build_subject_chain
 
 __all__ = ["ArmatureData", "Bone", "BodyFrame", "DOF_NAMES", "LIMITS_DEG", "NameParts", "ROLES", "RigError",
-           "SkinnedMesh", "SubjectChain", "body_frame", "bone_locals", "bones_outside_pelvis", "bone_rest_matrix", "build_subject_chain",
+           "SkinnedMesh", "SubjectChain", "body_frame", "bone_locals", "bone_rest_matrix", "build_subject_chain",
            "find_roles", "joint_weights", "load_bone_map", "parse_bone_name", "pose_from_bone_matrices",
-           "posed_matrices", "save_bone_map", "subject_skin", "unweighted_vertices", "written_bones"]
+           "posed_matrices", "save_bone_map", "subject_skin", "written_bones"]

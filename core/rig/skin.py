@@ -5,10 +5,10 @@ Blender's Armature modifier (vertex groups, linear blending) moves a vertex by
 ``P_b = A^-1 G A R_b`` every term is the world motion G of b's segment, so the weights of all bones
 of one segment add up on that segment's joint and :class:`..kinematics.Skin` reproduces the
 modifier exactly. Groups that are not deform bones of the armature are ignored, as Blender does.
-Vertices without any deform weight stay at rest in Blender; here they are bound to the pelvis
-(listed by :func:`unweighted_vertices`). Likewise the weights of deform bones outside the pelvis's
+Vertices without any deform weight stay at rest in Blender; here they are bound to the pelvis.
+Likewise the weights of deform bones outside the pelvis's
 subtree (an Unreal ``root`` bone with weights): Blender leaves them in place when only the pelvis
-and legs are posed, the chain moves them with the pelvis (listed by :func:`bones_outside_pelvis`).
+and legs are posed, the chain moves them with the pelvis.
 """
 
 from __future__ import annotations
@@ -74,20 +74,6 @@ def joint_weights(subject: SubjectChain, mesh: SkinnedMesh) -> np.ndarray:
         raise RigError(f"mesh '{mesh.name}' has no weights for the leg bones of armature '{arm.name}' "
                        f"({', '.join(subject.roles[r] for r in ROLES[1:])}); is it skinned to this armature?")
     return W
-
-
-def unweighted_vertices(subject: SubjectChain, mesh: SkinnedMesh) -> np.ndarray:
-    """(n,) indices of vertices with no deform weight (bound to the pelvis by :func:`subject_skin`)."""
-    return np.flatnonzero(joint_weights(subject, mesh).sum(axis=1) <= 0)
-
-
-def bones_outside_pelvis(subject: SubjectChain, mesh: SkinnedMesh) -> list[str]:
-    """Deform bones with weights on the mesh that are not the pelvis or below it (they do not follow the pose)."""
-    arm = subject.armature
-    pelvis = subject.roles["pelvis"]
-    return [name for g, name in enumerate(mesh.group_names)
-            if name in arm and arm.bone(name).use_deform and np.any(mesh.weights[:, g] > 0)
-            and name != pelvis and not arm.is_below(name, pelvis)]
 
 
 def subject_skin(subject: SubjectChain, mesh: SkinnedMesh) -> Skin:

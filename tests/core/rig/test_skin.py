@@ -8,7 +8,7 @@ import pytest
 from drapecap.core.rig.armature import ArmatureData
 from drapecap.core.rig.errors import RigError
 from drapecap.core.rig.pose_bones import bone_locals
-from drapecap.core.rig.skin import SkinnedMesh, bones_outside_pelvis, joint_weights, subject_skin, unweighted_vertices
+from drapecap.core.rig.skin import SkinnedMesh, joint_weights, subject_skin
 from drapecap.core.rig.subject_chain import build_subject_chain
 
 
@@ -44,7 +44,7 @@ class TestJointWeights:
         expected[0, ji("thigh.L")] = 1.0
         expected[1, [ji("thigh.L"), ji("foot.R"), ji("pelvis")]] = [0.2, 0.3, 0.5]
         np.testing.assert_allclose(J, expected)
-        np.testing.assert_array_equal(unweighted_vertices(sub, _mesh(groups, W)), [2])
+        np.testing.assert_array_equal(np.flatnonzero(J.sum(axis=1) <= 0), [2])  # the pin group is no bone
 
     def test_non_deform_bones_are_ignored(self, rigs):
         bones, _ = rigs.scheme_bones("blender")
@@ -64,15 +64,6 @@ class TestJointWeights:
         with pytest.raises(RigError, match=r"mesh 'Torso' has no weights for the leg bones of armature 'mixamo_rig' "
                                            r"\(mixamorig:LeftUpLeg, "):
             joint_weights(sub, _mesh(["mixamorig:Spine", "mixamorig:LeftLeg"], np.array([[1.0, 0.0]] * 3), "Torso"))
-
-
-class TestBonesOutsidePelvis:
-    def test_unreal_root_with_weights(self, scheme_rig):
-        sub = build_subject_chain(scheme_rig("unreal")[0])
-        mesh = _mesh(["root", "calf_l", "pelvis", "spine_01"], np.array([[0.5, 0.5, 0, 0], [0, 0, 1.0, 1.0]]))
-        assert bones_outside_pelvis(sub, mesh) == ["root"]
-        mesh = _mesh(["root", "calf_l"], np.array([[0.0, 1.0]]))
-        assert bones_outside_pelvis(sub, mesh) == []
 
 
 class TestSubjectSkin:
