@@ -62,7 +62,7 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     timer = timer or StageTimer()
     with timer("segment"):  # a broken view is as good as a missing one, for the whole frame
         images = [None if im is None or broken_view(im, plates[ci] if plates is not None else None,
-                                                          settings.segmentation.broken_view_fraction) else im
+                                                    settings.segmentation.broken_view_fraction) else im
                   for ci, im in enumerate(images)]
     # include what the timer already holds (reading, initialisation, an earlier pass over this frame)
     t0 = time.perf_counter() - sum(v for k, v in timer.seconds.items() if k != "total")
@@ -72,18 +72,22 @@ def track_frame(model: BodyModel, cameras: Sequence[Camera], images: Sequence[np
     targets: list[ViewTarget | None] = []
     ious = np.full(len(cameras), np.nan)
     outer = max(1, settings.outer_iterations)
-    for k in range(outer):
+    for k in range(outer):  # paper Fig. 11
+        # segmentation, the projected model as the shape prior (§2.2)
         targets = segment_all(model, cameras, images, plates, posed, settings, timer, previous)
+        # ICP and pose, the skirt re-draped on every pose (§2.3-2.4, §4)
         posed, it = fit_to_targets(model, cameras, targets, posed.x, prior, settings, timer, posed.cloth)
         iterations += it
         ious = silhouette_ious(model, cameras, targets, posed, timer)
-        # the wind is searched with the pose fixed, then the next alternation fits the pose with it
+        # draping: the wind searched with the pose fixed; the next alternation fits the pose with it (§3-4)
         if model.skirt is not None and settings.wind.rounds > 0 and (k < outer - 1 or outer == 1):
             posed, ious = estimate_wind(model, cameras, targets, posed, ious, settings, timer)
-        tilt_here = k >= outer - settings.tilt.alternations  # the last alternations only
+        # the hidden pelvis' tilt, in the last alternations only
+        tilt_here = k >= outer - settings.tilt.alternations
         if model.skirt is not None and settings.tilt.search_deg > 0 and tilt_here:
             posed, ious, it = search_pelvis_tilt(model, cameras, targets, posed, ious, prior, settings, timer)
             iterations += it
+    # silhouettes still disagree: neighbouring start poses sampled, the best kept (§2.4)
     error = silhouette_error(ious)
     tried = 0
     if settings.icp.samples > 1 and error > settings.icp.resample_error and any(t is not None for t in targets):
