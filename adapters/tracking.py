@@ -13,10 +13,10 @@ import numpy as np
 
 from ..core.cloth import DrapeParams
 from ..core.rig.pose_bones import bone_locals
-from ..core.tracker.frame import wind_heading
 from ..core.tracker.result import FrameResult
-from ..core.tracker.settings import TrackerSettings
+from ..core.tracker.settings import IcpSettings, SegmentationSettings, TrackerSettings
 from ..core.tracker.track import TrackingError, track
+from ..core.tracker.wind_search import wind_heading
 from . import custom_properties as props
 from .jobs import Job, UserError
 from .rig_data import read_chain_pose, read_rest_shape, write_pose_keyframes
@@ -78,8 +78,8 @@ def track_armature(scene: bpy.types.Scene, armature: str, body: str, *, skirt: s
         bone_map: JSON {role: bone} file for rigs whose bone names are not recognised.
         use_armature_pose: start from the armature's pose on the first frame instead of searching for it.
         use_segmentation: level-set segmentation with the model's shape prior (off: plate differences only).
-        icp_iterations: ICP rounds per frame (``TrackerSettings.icp_iterations``).
-        ring_coupling: ``DrapeParams.ring_coupling_every`` (0: the paper's draping).
+        icp_iterations: ICP rounds per frame (``TrackerSettings.icp.iterations``).
+        ring_coupling: ``TrackerSettings.cloth.ring_coupling_every`` (0: the paper's draping).
 
     Raises:
         UserError naming what is wrong, before anything in the scene changes (the skirt's cache file and
@@ -88,15 +88,16 @@ def track_armature(scene: bpy.types.Scene, armature: str, body: str, *, skirt: s
     start = frame_start or scene.frame_start
     end = frame_end or scene.frame_end
     arm = bpy.data.objects.get(armature)
-    session = build_session(scene, armature, body, start, end, bone_map, skirt,
-                            drape_params=DrapeParams(ring_coupling_every=ring_coupling))
+    session = build_session(scene, armature, body, start, end, bone_map, skirt)
     cache = None
     if session.model.skirt is not None:
         skirt_obj = bpy.data.objects[skirt]
         rest, _ = read_rest_shape(skirt_obj, arm)
         cache = SkirtCache(skirt_obj, session.model.skirt, rest, cache_path or default_cache_path(skirt_obj), start)
     start_pose = read_chain_pose(arm, session.subject, frame=start) if use_armature_pose else None
-    settings = TrackerSettings(segment=use_segmentation, icp_iterations=icp_iterations)
+    settings = TrackerSettings(segmentation=SegmentationSettings(enabled=use_segmentation),
+                               icp=IcpSettings(iterations=icp_iterations),
+                               cloth=DrapeParams(ring_coupling_every=ring_coupling))
     if not use_segmentation and any(p is None for p in session.plates):
         session.close()
         raise UserError("tracking without segmentation needs a background plate for every camera")

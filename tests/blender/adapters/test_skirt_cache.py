@@ -93,20 +93,23 @@ class TestTrackWithSkirt:
 
 
 class TestRingCouplingOption:
-    def test_session_drapes_with_the_given_parameters(self, skirt_take):
-        from drapecap.core.cloth import DrapeParams
-        from drapecap.adapters.track_session import build_session
+    def test_ring_coupling_reaches_the_tracker_settings(self, skirt_take, tmp_path, monkeypatch):
+        from drapecap.adapters import tracking
 
+        seen = []
+
+        def fake_track(model, cameras, read_images, frames, settings, **kwargs):
+            seen.append(settings)
+            return iter(())
+
+        monkeypatch.setattr(tracking, "track", fake_track)
         spec, a, b = prepared(skirt_take)
-        default = build_session(bpy.context.scene, spec["armature"], spec["body"], a, a, skirt_name=spec["skirt"])
-        coupled = build_session(bpy.context.scene, spec["armature"], spec["body"], a, a, skirt_name=spec["skirt"],
-                                drape_params=DrapeParams(ring_coupling_every=5))
-        try:
-            assert default.model.skirt.params.ring_coupling_every == 0  # the paper's draping
-            assert coupled.model.skirt.params.ring_coupling_every == 5
-        finally:
-            default.close()
-            coupled.close()
+        for coupling in (0, 5):
+            job = tracking.track_armature(bpy.context.scene, spec["armature"], spec["body"], skirt=spec["skirt"],
+                                          cache_path=str(tmp_path / f"skirt_{coupling}.pc2"), frame_start=a,
+                                          frame_end=a, ring_coupling=coupling)
+            job.close(cancelled=True)
+        assert [s.cloth.ring_coupling_every for s in seen] == [0, 5]  # 0: the paper's draping
 
     def test_operator_and_panel_setting(self, registered):
         props = bpy.ops.drapecap.track.get_rna_type().properties
