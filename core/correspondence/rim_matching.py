@@ -1,7 +1,7 @@
 """Rim-to-contour correspondences for the silhouette ICP (paper §2.3-2.4), both directions.
 
-Each pair is (model vertex, target pixel); the pose solver turns the target pixels into Plücker lines
-(core.pose.correspondences.LineCorrespondences.from_pixels, through ``Camera.pixel_plucker``) and asks the
+Each pair is (model vertex, target pixel); the target pixels become Plücker lines
+(``target_lines.LineCorrespondences.from_pixels``, through ``Camera.pixel_plucker``) and the pose solver asks the
 vertex to lie on them.
 """
 

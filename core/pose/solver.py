@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike
 
 from ..kinematics.chain import ChainPose, KinematicChain
 from ..kinematics.twist import hat_so3, so3_left_jacobian
-from .correspondences import CorrespondenceError, LineCorrespondences
+from ..correspondence.target_lines import CorrespondenceError, LineCorrespondences
 
 
 class PointModel(Protocol):

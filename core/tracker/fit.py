@@ -13,7 +13,7 @@ import numpy as np
 from ..camera import Camera
 from ..cloth import DrapeParams
 from ..correspondence import ViewTarget, mask_iou, match_rim_to_contour, silhouette_error
-from ..pose.correspondences import LineCorrespondences
+from ..correspondence import LineCorrespondences
 from ..pose.sampling import best_of_samples
 from ..pose.solver import TemporalPrior, solve_pose
 from .model import BodyModel, PosedModel

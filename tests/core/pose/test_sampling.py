@@ -8,7 +8,7 @@ from scipy.spatial import cKDTree
 
 from drapecap.core.camera import Camera, look_at
 from drapecap.core.kinematics.skinning import Skin
-from drapecap.core.pose.correspondences import LineCorrespondences
+from drapecap.core.correspondence.target_lines import LineCorrespondences
 from drapecap.core.pose.sampling import best_of_samples, perturbed_poses
 from drapecap.core.pose.solver import SolverOptions, solve_pose
 

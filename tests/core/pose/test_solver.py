@@ -11,7 +11,7 @@ from drapecap.core.calibration import load_calibration
 from drapecap.core.camera import Camera, look_at
 from drapecap.core.kinematics.chain import KinematicChain
 from drapecap.core.kinematics.skinning import Skin
-from drapecap.core.pose.correspondences import CorrespondenceError, LineCorrespondences
+from drapecap.core.correspondence.target_lines import CorrespondenceError, LineCorrespondences
 from drapecap.core.pose.solver import (SolverOptions, TemporalPrior, line_residuals, line_rows,
                                        solve_pose)
 

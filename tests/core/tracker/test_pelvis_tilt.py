@@ -116,7 +116,7 @@ class TestUprightPriorInTheSolver:
     """Legs seen, pelvis hidden: the tilt is unobservable; the TiltPrior decides it, nothing else moves."""
 
     def solve(self, weight: float) -> tuple[float, float]:
-        from drapecap.core.pose.correspondences import LineCorrespondences
+        from drapecap.core.correspondence.target_lines import LineCorrespondences
         from drapecap.core.pose.solver import SolverOptions, TemporalPrior, TiltPrior, root_tilt, solve_pose
 
 

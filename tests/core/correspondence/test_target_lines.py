@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drapecap.core.camera import Camera, look_at
-from drapecap.core.pose.correspondences import CorrespondenceError, LineCorrespondences
+from drapecap.core.correspondence.target_lines import CorrespondenceError, LineCorrespondences
 from drapecap.core.pose.solver import line_residuals
 
 

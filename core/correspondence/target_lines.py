@@ -1,4 +1,5 @@
-"""2D-3D correspondences as (model point, Plücker line) pairs for the pose solver (paper §2.1)."""
+"""The matched targets as Plücker lines: (model point, line through the target pixel) pairs, the pose solver's
+input (paper §2.1, eq. 6); pixels become lines only here, through ``Camera.pixel_plucker``."""
 
 from __future__ import annotations
 
