@@ -4,7 +4,6 @@ Frames are (H, W, 3) uint8 RGB, read-only; take frame f (1-based) is footage ind
 """
 
 from .footage_errors import FootageError, FootageWarning
-from .footage import Footage
 from .footage_matching import FootageMatch, match_footage
 from .footage_naming import footage_key, normalise_name, sole_number
 from .open_source import open_source
@@ -15,6 +14,6 @@ from .video_source import VIDEO_EXTENSIONS, VideoSource
 
 __all__ = [
     "FootageError", "FootageWarning", "FootageSource", "VideoSource", "ImageSequenceSource",
-    "open_source", "Footage", "FootageMatch", "match_footage", "scan_footage_dir",
+    "open_source", "FootageMatch", "match_footage", "scan_footage_dir",
     "footage_key", "normalise_name", "sole_number", "IMAGE_EXTENSIONS", "VIDEO_EXTENSIONS",
 ]
