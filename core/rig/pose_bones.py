@@ -71,24 +71,33 @@ def bone_locals(subject: SubjectChain, fk: ChainPose, root_parent_posed: ArrayLi
         fk: forward kinematics of the solved pose.
         root_parent_posed: (4, 4) posed armature-space matrix of the pelvis's parent bone (default: its rest).
     """
-    arm = subject.armature
     P = posed_matrices(subject, fk)
     out: dict[str, np.ndarray] = {}
     for b in P:
-        bone = arm.bone(b)
-        R = bone.rest_local
-        if bone.parent is None:
-            out[b] = np.linalg.inv(R) @ P[b]
-            continue
-        Rp = arm.bone(bone.parent).rest_local
-        if bone.parent in P:
-            Pp = P[bone.parent]
-        elif root_parent_posed is not None:
-            Pp = np.asarray(root_parent_posed, dtype=np.float64)
-        else:
-            Pp = Rp
-        out[b] = np.linalg.inv(np.linalg.inv(Rp) @ R) @ np.linalg.inv(Pp) @ P[b]
+        offset, Pp = parent_frames(subject.armature, b, P, root_parent_posed)
+        out[b] = np.linalg.inv(offset) @ np.linalg.inv(Pp) @ P[b]
     return out
+
+
+def parent_frames(arm, bone_name: str, posed: Mapping[str, np.ndarray], root_parent_posed: ArrayLike | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """(offset, parent posed): the bone's (4, 4) rest matrix relative to its parent's rest, and the parent's posed
+    armature-space matrix, so that the bone's posed matrix is ``parent_posed @ offset @ matrix_basis``.
+
+    The parent's posed matrix is its entry in ``posed``, else ``root_parent_posed`` (the posed parent of a chain
+    that starts below the armature's root), else its rest. A bone without a parent: (its rest matrix, identity).
+    """
+    bone = arm.bone(bone_name)
+    if bone.parent is None:
+        return bone.rest_local, np.eye(4)
+    Rp = arm.bone(bone.parent).rest_local
+    if bone.parent in posed:
+        Pp = posed[bone.parent]
+    elif root_parent_posed is not None:
+        Pp = np.asarray(root_parent_posed, dtype=np.float64)
+    else:
+        Pp = Rp
+    return np.linalg.inv(Rp) @ bone.rest_local, Pp
 
 
 def pose_from_bone_matrices(subject: SubjectChain, posed: Mapping[str, ArrayLike]) -> np.ndarray:

@@ -48,7 +48,7 @@ from ..kinematics.twist import exp_so3
 from .armature import ArmatureData
 from .errors import RigError
 from .frame import toe_point
-from .pose_bones import pose_from_bone_matrices, written_bones
+from .pose_bones import parent_frames, pose_from_bone_matrices, written_bones
 from .roles import ROLES, SIDES
 from .subject_chain import SubjectChain, build_subject_chain
 
@@ -203,18 +203,7 @@ def retarget_pose(plan: RetargetPlan, source_world: Mapping[str, ArrayLike],
     posed: dict[str, np.ndarray] = {}
     basis: dict[str, np.ndarray] = {}
     for b in plan.bones:
-        bone = tgt.armature.bone(b)
-        if bone.parent is None:
-            offset, Pp = bone.rest_local, np.eye(4)  # P = R_b basis
-        else:
-            Rp = tgt.armature.bone(bone.parent).rest_local
-            offset = np.linalg.inv(Rp) @ bone.rest_local
-            if bone.parent in posed:
-                Pp = posed[bone.parent]
-            elif root_parent_posed is not None:
-                Pp = np.asarray(root_parent_posed, dtype=np.float64)
-            else:
-                Pp = Rp
+        offset, Pp = parent_frames(tgt.armature, b, posed, root_parent_posed)
         P = Pp @ offset  # identity basis: the bone follows its parent
         if b in rot:
             P[:3, :3] = rot[b]
