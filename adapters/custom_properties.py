@@ -31,6 +31,12 @@ WIND_FORCE = "drapecap_wind_force"  # degrees of swing (0: no wind)
 # ---- the tracked skirt mesh
 DISABLED_MODIFIERS = "drapecap_disabled_modifiers"  # ", "-joined names of deformers switched off for the cache
 
+# ---- synthetic subjects (sample_scenes): what the generator made them from
+SUBJECT = "drapecap_subject"  # bool on the armature: made by the generator
+SUBJECT_MEASURE_PREFIX = "drapecap_"  # + each Anthropometry field, metres, on the armature
+SKIRT_RINGS = "drapecap_rings"  # rings of the generated skirt mesh's grid
+SKIRT_COLUMNS = "drapecap_columns"  # columns of the generated skirt mesh's grid
+
 
 def key_path(name: str) -> str:
     """The F-curve data path of custom property ``name`` (``'["drapecap_confidence"]'``)."""

@@ -14,6 +14,7 @@ import bpy
 import numpy as np
 from mathutils import Vector
 
+from ..adapters import custom_properties as props
 from ..core.angles import rest_frames
 from .anthropometry import Anthropometry, SkirtSpec
 from .meshes import MeshData, body_mesh, skirt_mesh
@@ -108,14 +109,14 @@ def build_subject(body: Anthropometry, skirt: SkirtSpec | None, collection: bpy.
     if skirt is not None:
         skirt_obj = mesh_object(SKIRT_NAME, skirt_mesh(skirt, body), collection, SKIRT_RGB)
         _skin(skirt_obj, arm)
-        skirt_obj["drapecap_rings"] = skirt.rings
-        skirt_obj["drapecap_columns"] = skirt.columns
+        skirt_obj[props.SKIRT_RINGS] = skirt.rings
+        skirt_obj[props.SKIRT_COLUMNS] = skirt.columns
     for o in (body_obj, skirt_obj):
         if o is not None:
             o.parent = arm
-    arm["drapecap_subject"] = True
+    arm[props.SUBJECT] = True
     for k, v in vars(body).items():
-        arm[f"drapecap_{k}"] = float(v)
+        arm[props.SUBJECT_MEASURE_PREFIX + k] = float(v)
     return SubjectObjects(armature=arm, body=body_obj, skirt=skirt_obj)
 
 
