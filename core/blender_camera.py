@@ -10,7 +10,7 @@ Derivation (Blender's ``BKE_camera_params_compute_viewplane``): with the fit dim
 count V (w for a horizontal fit, ``ycor * h`` for a vertical one, ``ycor = aspect_y / aspect_x``),
 ``fx = lens * V / sensor``, ``fy = fx / ycor``, ``cx + 0.5 = w / 2 - shift_x * V`` and
 ``cy + 0.5 = h / 2 + shift_y * V / ycor``. Blender renders no lens distortion and no skew; the full
-OpenCV model is kept beside the camera (see ``operators/scene_cameras.py``).
+OpenCV model is kept beside the camera (see ``adapters/scene_cameras.py``).
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Thread counts of the numeric libraries, for the command-line entry points (before numpy loads).
 
-The tracker's linear algebra is on small matrices: a second OpenBLAS thread only spins. On the 60-frame
-walk (bench_tracker, 35 frames) it took 1 m 44 s of system time and 29 % more CPU for no gain in wall time
-(3.29 s per steady frame with it, 3.21 s without; docs/BENCHMARKS.md, "Speed per stage"), and it halves what a
-second job on a 2-core machine gets.
+The tracker's linear algebra is on small matrices: a second OpenBLAS thread only spins. On the walk's frames
+61-95 it took 1 m 44 s of system time (user + sys 5 m 35 s against 3 m 25 s with one thread) for no gain in wall
+time (3 m 29 s against 3 m 23 s; docs/BENCHMARKS.md, "Speed of the tracker"), and it halves what a second job on a
+2-core machine gets.
 """
 
 from __future__ import annotations
