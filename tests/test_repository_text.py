@@ -12,9 +12,9 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-# "Session 22", "sessions 18-20", "session 7's", "next session" (any case).
+# A numbered work-session entry or a pointer to the next session, in any case (samples below).
 SESSION_ENTRY = re.compile(r"\bsessions?\s+\d|\bnext\s+session\b", re.IGNORECASE)
-# An absolute path of some machine's own folders (/work/exp/..., /home/me/...); system folders are fine.
+# An absolute path into some machine's own folders (samples below); system folders and /tmp are fine.
 MACHINE_PATH = re.compile(r"(?<![A-Za-z0-9_.:/~*<>\\-])/(?!usr/|etc/|dev/|bin/|proc/|sys/|opt/|lib/|var/|tmp/)"
                           r"[a-z]{3,}/[A-Za-z0-9_.-]+/")
 
@@ -56,8 +56,8 @@ def test_the_checks_find_what_they_look_for():
     assert SESSION_ENTRY.search("as measured in Session" + " 22") and SESSION_ENTRY.search("sessions" + " 18-20 found")
     assert SESSION_ENTRY.search("left for the next" + " session")
     assert not SESSION_ENTRY.search("a Blender session keeps its undo history")
-    assert MACHINE_PATH.search("scripts in /work" + "/exp/s22/resume2.py")
-    assert MACHINE_PATH.search("see /home" + "/ana/takes/")
+    assert MACHINE_PATH.search("scripts in /work/" + "exp/s22/resume2.py")
+    assert MACHINE_PATH.search("see /home/" + "ana/takes/")
     assert not MACHINE_PATH.search("read /usr/share/fonts/ or https://example.org/a/b/ or ../shared/data/real/")
     assert not MACHINE_PATH.search("written under /tmp/drapecap-x/ during a test")
 
