@@ -12,7 +12,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-# A numbered work-session entry or a pointer to the next session, in any case (samples below).
+# A numbered work-session entry, or one that defers work to a later one, in any case (samples below).
 SESSION_ENTRY = re.compile(r"\bsessions?\s+\d|\bnext\s+session\b", re.IGNORECASE)
 # An absolute path into some machine's own folders (samples below); system folders and /tmp are fine.
 MACHINE_PATH = re.compile(r"(?<![A-Za-z0-9_.:/~*<>\\-])/(?!usr/|etc/|dev/|bin/|proc/|sys/|opt/|lib/|var/|tmp/)"
