@@ -1,7 +1,7 @@
 """Generate takes of bodies, skirts and motions that no test or tuning run uses (for re-measuring the
 must-show figures on unseen data), then track them with ``bench_tracker.py --takes``.
 
-    .venv/bin/python bench/unseen_takes.py [--cache ~/.cache/drapecap-bench] [--frames 240]
+    .venv/bin/python bench/unseen_takes.py [--cache ~/.cache/drapecap-bench] [--frames 240] [--no-skirt]
 
 tall: 1.84 m, long legs, a long wide skirt (16 x 40 mesh), CMU 131_03 (real mocap); short: 1.57 m, a short
 skirt (12 x 56 mesh), Xia "strutting" (real mocap); both with four cameras on the paper's ring. heavy: 1.72 m,
@@ -14,19 +14,22 @@ bent forward 20-42 deg, knees to 88) on the high layout, in a midi skirt (0.60 m
 short one (0.42 m). On the "low" layout (wide lenses at and below the hips, strong radial and
 some tangential distortion): broad, 1.80 m, narrow hips, a short skirt (0.44 m, 14 x 50 mesh), CMU 131_02 (real
 mocap); average, 1.65 m in a 0.56 m skirt (15 x 52 mesh), Xia "neutral" 16 (75 frames). 640x480, lens distortion.
-The BVH files are read from ../shared/data/mocap beside the checkout (not copied into the project).
+With --no-skirt the same takes without the skirt (names ending in ``_noskirt``). The BVH files are read from
+../shared/data/mocap beside the checkout (not copied into the project).
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from pathlib import Path
 
 MOCAP = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "mocap"
 
 
-def unseen_settings(frames: int) -> dict:
-    """Take name -> TakeSettings of the unseen takes."""
+def unseen_settings(frames: int, skirt: bool = True) -> dict:
+    """Take name -> TakeSettings of the unseen takes (``skirt=False``: the same takes without the skirt, their
+    names ending in ``_noskirt``)."""
     from drapecap.sample_scenes.anthropometry import Anthropometry, SkirtSpec
     from drapecap.sample_scenes.generate import TakeSettings
 
@@ -57,7 +60,7 @@ def unseen_settings(frames: int) -> dict:
     depressed = f"bvh:{MOCAP / 'xia_depressed_13_000.bvh'}"
     slim_skirt = SkirtSpec(waist_circumference=0.74, hem_circumference=1.50, length=0.50, rings=14, columns=44)
     angry = f"bvh:{MOCAP / 'xia_angry_13_000.bvh'}"
-    return {
+    takes = {
         f"unseen_mid_old_{frames}f": TakeSettings(
             motion=f"bvh:{MOCAP / 'xia_old_13_000.bvh'}", frames=frames, distortion=True, body=mid,
             skirt_spec=SkirtSpec(waist_circumference=0.78, hem_circumference=1.60, length=0.58, rings=18, columns=36)),
@@ -88,16 +91,20 @@ def unseen_settings(frames: int) -> dict:
             motion=f"bvh:{MOCAP / 'cmu_131_01.bvh'}", frames=frames, distortion=True, layout="high", body=heavy,
             skirt_spec=SkirtSpec(waist_circumference=0.90, hem_circumference=1.70, length=0.55, rings=14, columns=48)),
     }
+    if skirt:
+        return takes
+    return {f"{name}_noskirt": replace(settings, skirt=False) for name, settings in takes.items()}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cache", type=Path, default=Path.home() / ".cache" / "drapecap-bench")
     ap.add_argument("--frames", type=int, default=240)
+    ap.add_argument("--no-skirt", action="store_true", help="the same takes without the skirt (names *_noskirt)")
     args = ap.parse_args()
     from bench_tracker import cached_take  # beside this file
 
-    for name, settings in unseen_settings(args.frames).items():
+    for name, settings in unseen_settings(args.frames, not args.no_skirt).items():
         print(cached_take(args.cache / name, settings))
 
 
