@@ -20,14 +20,14 @@ re-evaluated once per iteration.  Plus rows of a weak temporal prior
 
 The damped system (Levenberg-Marquardt with Marquardt's diagonal scaling) is solved by a
 Cholesky factorisation of the normal equations by default: with the damping the matrix is
-always positive definite, and on a 1872 x 32 system one damped step (forming the normal
-equations included) took 0.2 ms against 2.2 ms for Householder QR of the stacked rows and
-1.1 ms for SVD lstsq (shared 2-core machine), with steps agreeing to 1e-14 (``method="qr"``,
-as the paper, and ``"lstsq"`` remain available).  Squaring the condition number is harmless
-here: the columns are angles and metres of similar scale and the damping keeps the matrix
-positive definite.  Joint limits are enforced by an active set: DoFs whose step would leave
-their range are fixed at the bound and the rest re-solved.  The root update goes through the
-exponential map; angles add.
+always positive definite, and on the tracker's systems (about 7000 x 20, two iterations) a
+solve took 21 ms against 32 ms with Householder QR of the stacked rows and 26 ms with SVD lstsq
+(loaded 2-core machine; docs/BENCHMARKS.md, "Packages, tests and the rest"), the poses agreeing
+to 5e-14 (``method="qr"``, as the paper, and ``"lstsq"`` remain available).  Squaring the
+condition number is harmless here: the columns are angles and metres of similar scale and the
+damping keeps the matrix positive definite.  Joint limits are enforced by an active set: DoFs
+whose step would leave their range are fixed at the bound and the rest re-solved.  The root
+update goes through the exponential map; angles add.
 """
 
 from __future__ import annotations
