@@ -64,11 +64,9 @@ def record(take: Path, window: tuple[int, int], out: Path, frames: str = "") -> 
         kept["truth"] = skirt_truth(*args)
         return kept["truth"]
 
-    tracking.track, SkirtModel.drape, bench_tracker._skirt_truth = track_noting_frames, drape_recording, truth_keeping
-    try:
+    with bench_tracker.patched((tracking, "track", track_noting_frames), (SkirtModel, "drape", drape_recording),
+                               (bench_tracker, "_skirt_truth", truth_keeping)):
         row = bench_tracker.bench_take(take, frames, True, True)
-    finally:
-        tracking.track, SkirtModel.drape, bench_tracker._skirt_truth = track, drape, skirt_truth
     if not calls:
         raise SystemExit(f"{take}: no draping recorded in frames {window[0]}-{window[1]} (no skirt, or outside the take)")
     with open(out, "wb") as fh:

@@ -70,11 +70,9 @@ def record(take: Path, out: Path, frames: str = "", window: tuple[int, int] | No
                           "iterations": sol.iterations, "ms": ms})
         return sol
 
-    tracking.track, tracking.track_frame, fit.solve_pose = track_noting_start, track_frame_noting, solve_recording
-    try:
+    with bench_tracker.patched((tracking, "track", track_noting_start), (tracking, "track_frame", track_frame_noting),
+                               (fit, "solve_pose", solve_recording)):
         row = bench_tracker.bench_take(take, frames, True, True)
-    finally:
-        tracking.track, tracking.track_frame, fit.solve_pose = track, track_frame, solve_pose
     if not calls:
         raise SystemExit(f"{take}: no pose solve recorded" + (f" in frames {window[0]}-{window[1]}" if window else ""))
     with open(out, "wb") as fh:

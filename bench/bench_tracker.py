@@ -14,7 +14,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Iterator
 
 from drapecap.core.threads import single_threaded_blas
 
@@ -23,6 +25,20 @@ single_threaded_blas()  # before numpy loads
 import numpy as np  # noqa: E402
 
 STEADY_AFTER = 5
+
+
+@contextmanager
+def patched(*replacements: tuple[object, str, object]) -> Iterator[None]:
+    """For the ``with`` block, attribute ``name`` of each ``(owner, name, value)`` is ``value``; the originals are
+    restored after it, also when it raises (the recording benches watch the tracker's calls this way)."""
+    saved = [(owner, name, getattr(owner, name)) for owner, name, _ in replacements]
+    for owner, name, value in replacements:
+        setattr(owner, name, value)
+    try:
+        yield
+    finally:
+        for owner, name, value in saved:
+            setattr(owner, name, value)
 
 
 def generate(motions: list[str], frames: int, size: tuple[int, int], skirt: bool, cache: Path, noise: str | None,
