@@ -14,8 +14,8 @@ REPO = Path(__file__).resolve().parents[1]
 
 # A numbered work-session entry, or one that defers work to a later one, in any case (samples below).
 SESSION_ENTRY = re.compile(r"\bsessions?\s+\d|\bnext\s+session\b", re.IGNORECASE)
-# An absolute path into some machine's own folders (samples below); system folders and /tmp are fine.
-MACHINE_PATH = re.compile(r"(?<![A-Za-z0-9_.:/~*<>\\-])/(?!usr/|etc/|dev/|bin/|proc/|sys/|opt/|lib/|var/|tmp/)"
+# An absolute path into some machine's own folders (samples below); system folders are fine.
+MACHINE_PATH = re.compile(r"(?<![A-Za-z0-9_.:/~*<>\\-])/(?!usr/|etc/|dev/|bin/|proc/|sys/|opt/|lib/|var/)"
                           r"[a-z]{3,}/[A-Za-z0-9_.-]+/")
 
 
@@ -59,7 +59,7 @@ def test_the_checks_find_what_they_look_for():
     assert MACHINE_PATH.search("scripts in /work/" + "exp/s22/resume2.py")
     assert MACHINE_PATH.search("see /home/" + "ana/takes/")
     assert not MACHINE_PATH.search("read /usr/share/fonts/ or https://example.org/a/b/ or ../shared/data/real/")
-    assert not MACHINE_PATH.search("written under /tmp/drapecap-x/ during a test")
+    assert not MACHINE_PATH.search("footage at '//clips/cam01/' beside the .blend, or a ~/.cache/drapecap-bench/ take")
 
 
 def test_no_numbered_session_entries(texts):
