@@ -85,20 +85,6 @@ class TestExportBvh:
         assert arm.mode == "POSE"
 
 
-@pytest.fixture(scope="module")
-def tracked_take(tmp_path_factory, registered):
-    """3 tracked frames of a tiny synthetic walk (160x120, no skirt): (take spec, first frame, last frame)."""
-    import argparse
-
-    from drapecap.cli.track import prepare_scene, resolve_inputs
-    from drapecap.sample_scenes import generate_tiny_take
-
-    take = generate_tiny_take(tmp_path_factory.mktemp("results") / "walk", motion="walk", frames=3, size=(160, 120),
-                              skirt=False, distortion=False, preroll=6)
-    spec = resolve_inputs(argparse.Namespace(take=str(take)))
-    return spec, prepare_scene
-
-
 class TestTrackedTakeExport:
     def test_bvh_of_a_tracked_take_keeps_knee_flexion(self, tracked_take, tmp_path):
         spec, prepare_scene = tracked_take

@@ -97,19 +97,6 @@ def _angle_columns():
     return ANGLE_COLUMNS
 
 
-@pytest.fixture(scope="module")
-def tracked_take(tmp_path_factory, registered):
-    """A tiny synthetic walk (3 frames, 160x120, no skirt) and its scene prepared for tracking."""
-    import argparse
-
-    from drapecap.cli.track import prepare_scene, resolve_inputs
-    from drapecap.sample_scenes import generate_tiny_take
-
-    take = generate_tiny_take(tmp_path_factory.mktemp("report") / "walk", motion="walk", frames=3, size=(160, 120),
-                              skirt=False, distortion=False, preroll=6)
-    return resolve_inputs(argparse.Namespace(take=str(take))), prepare_scene
-
-
 class TestTrackedTake:
     def test_report_matches_evaluate_and_fbx_keeps_knees(self, tracked_take, tmp_path):
         from drapecap.cli.evaluate import evaluate_poses
